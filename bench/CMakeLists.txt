@@ -1,0 +1,6 @@
+find_package(benchmark CONFIG REQUIRED)
+file(GLOB UAVNAV_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(UAVNAV_BENCH_SOURCES)
+  add_executable(uavnav_bench ${UAVNAV_BENCH_SOURCES})
+  target_link_libraries(uavnav_bench PRIVATE uavnav_lib benchmark::benchmark_main)
+endif()

@@ -1,0 +1,104 @@
+// The one typed configuration of a uavnav run: every parameter of the paper's Table I and of
+// shared/design/model-notes.md, with the paper's values as defaults and units in the names.
+// Serialisation (TOML), overrides (--set key=value) and validation live in config.cpp; the
+// schema there is the single list of keys, types, ranges and documentation.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace uavnav {
+
+struct ScenarioConfig {
+  double area_m = 2000.0;            // side of the square area
+  int num_points = 14;               // |P|, including the BS point b at the centre
+  int num_uavs = 3;                  // |U|
+  int num_devices = 100;             // |I| (lower bound when num_devices_max > 0)
+  int num_devices_max = 0;           // 0: fixed count; else uniform in [num_devices, max]
+  double min_separation_m = 350.0;   // minimum distance between trajectory points
+  int max_degree = 4;                // maximum number of links at a point
+  int neighbours_per_point = 3;      // nearest-neighbour links tried per point
+  double device_spread_m = 100.0;    // device offset radius around its point
+  double uav_altitude_min_m = 140.0; // Table I
+  double uav_altitude_max_m = 250.0; // Table I
+  double slot_s = 6.0;               // slot length
+  int horizon_slots = 60;            // T
+};
+
+struct UplinkConfig {
+  double carrier_freq_hz = 2e9;      // f_c
+  double bandwidth_hz = 20e6;        // beta_u
+  double tx_power_dbm = 20.0;        // IoT transmit power (not in the paper)
+  double noise_dbm = -100.0;         // sigma^2
+  double sinr_threshold_db = 5.0;    // gamma_th
+  double los_a = 9.61;               // alpha (urban)
+  double los_b = 0.16;               // alpha-hat (urban)
+  double eta_los_db = 1.0;           // epsilon
+  double eta_nlos_db = 20.0;         // epsilon-bar
+  double coverage_radius_m = 300.0;  // "Radius of UAV-BS", horizontal
+};
+
+struct BackhaulConfig {
+  double carrier_freq_hz = 28e9;     // f_c^mmWave
+  double bandwidth_hz = 2e9;         // beta^mmWave = 20 * 100 MHz
+  double tx_power_dbm = 20.0;        // P_{b,u}^tx
+  double gain_tx_dbi = 10.0;         // G_u^tx (not in the paper)
+  double gain_rx_dbi = 10.0;         // G_b^rx (not in the paper)
+  double noise_dbm = -100.0;         // sigma^2
+  double range_m = 300.0;            // alpha-bar, horizontal distance to b
+};
+
+struct PropulsionConfig {
+  double k1 = 9.26e-4;               // Zeng & Zhang fixed-wing model
+  double k2 = 2250.0;
+  double max_speed_mps = 100.0;      // Table I
+  double max_accel_mps2 = 5.0;       // Table I
+  double gravity_mps2 = 9.8;
+  double battery_j = 120000.0;       // per UAV (not in the paper)
+};
+
+struct DataConfig {
+  double device_rate_bps = 1e5;      // data generation rate per device
+  double device_buffer_bits = 2e7;   // finite device buffer
+};
+
+struct MdpConfig {
+  double aoi_threshold = 0.7;            // normalised AoI threshold of constraint (18)
+  double aoi_ref_slots = 20.0;           // AoI normalisation (model-notes: T/3)
+  double ee_threshold = 0.01;            // normalised EE threshold eta_th of (17)
+  double ee_ref_bit_per_j = 0.0;         // EE normalisation; 0 = derived (docs/model.md)
+  double alpha1 = 1.0;                   // reward coefficient of eq. (19)
+  double coverage_penalty_per_point = 1.0;  // (16): -alpha1 * this * uncovered points
+  std::string observation = "rich";      // "rich" or "paper"
+};
+
+struct AgentConfig {
+  int hidden_layers = 2;             // Sec. VI: two FC hidden layers
+  int hidden_units = 100;            // of 100 nodes
+  double gamma = 0.7;                // discount factor (Table II)
+  std::string optimizer = "adam";    // "adam" or "sgd"
+  double learning_rate = 1e-3;
+  double momentum = 0.0;             // SGD momentum
+  std::string loss = "huber";        // "huber" or "mse"
+  int replay_capacity = 200;         // M (Sec. VI)
+  int batch_size = 32;
+  int target_sync_steps = 100;       // theta^- <- theta every this many updates
+  double epsilon_start = 1.0;
+  double epsilon_end = 0.05;
+  int epsilon_decay_episodes = 300;  // linear decay length
+  int train_episodes = 500;          // default training budget
+  int learn_start_steps = 64;        // transitions collected before the first update
+};
+
+struct Config {
+  ScenarioConfig scenario;
+  UplinkConfig uplink;
+  BackhaulConfig backhaul;
+  PropulsionConfig propulsion;
+  DataConfig data;
+  MdpConfig mdp;
+  AgentConfig agent;
+};
+
+}  // namespace uavnav

@@ -1,0 +1,50 @@
+// The seam between simulator and learners (OpenSpiel's Game/State pattern). A Game is an
+// immutable scenario; it makes mutable episode States. Algorithms (rl/, policies) depend only
+// on these two interfaces, never on the UAV simulator's internals.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+namespace uavnav::env {
+
+class State {
+ public:
+  virtual ~State() = default;
+
+  // Number of joint actions (fixed for the game: (max_degree+1)^num_uavs).
+  virtual int num_distinct_actions() const = 0;
+  // mask[a] = 1 when joint action a is valid now (every move exists), else 0.
+  // mask.size() must equal num_distinct_actions().
+  virtual void legal_actions_mask(std::span<std::uint8_t> mask) const = 0;
+  virtual bool is_legal(int joint_action) const = 0;
+
+  // Applies a valid joint action; returns the reward of the slot (eq. 19).
+  // Throws std::invalid_argument for an invalid action or a terminal state.
+  virtual double apply_action(int joint_action) = 0;
+  virtual bool is_terminal() const = 0;
+  // Slots played so far, 0..horizon.
+  virtual int time_slot() const = 0;
+
+  // Observation vector (size Game::observation_size()); values in [0, 1].
+  virtual void observation(std::span<float> out) const = 0;
+
+  virtual std::unique_ptr<State> clone() const = 0;
+  // Copies `other` (a state of the same game) into this one without allocating.
+  virtual void copy_from(const State& other) = 0;
+};
+
+class Game {
+ public:
+  virtual ~Game() = default;
+  // A new episode: devices, start points and all per-episode draws come from episode_seed.
+  virtual std::unique_ptr<State> new_initial_state(std::uint64_t episode_seed) const = 0;
+  // Resets `state` (made by this game) to a new episode, reusing its storage.
+  virtual void reset(State& state, std::uint64_t episode_seed) const = 0;
+  virtual int num_distinct_actions() const = 0;
+  virtual int observation_size() const = 0;
+  virtual int horizon_slots() const = 0;
+};
+
+}  // namespace uavnav::env

@@ -1,0 +1,22 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# Unit and integration tests (default suite): every tests/<module>/*_test.cpp.
+file(GLOB_RECURSE UAVNAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER UAVNAV_TEST_SOURCES EXCLUDE REGEX "/long/")
+add_executable(uavnav_tests ${UAVNAV_TEST_SOURCES})
+target_link_libraries(uavnav_tests PRIVATE uavnav_lib GTest::gtest_main)
+target_compile_definitions(uavnav_tests PRIVATE
+  UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>"
+  UAVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_dependencies(uavnav_tests uavnav)
+gtest_discover_tests(uavnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Long reproductions: label "long", not in the default suite (ctest -L long runs them).
+file(GLOB UAVNAV_LONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/long/*_test.cpp)
+if(UAVNAV_LONG_TEST_SOURCES)
+  add_executable(uavnav_long_tests ${UAVNAV_LONG_TEST_SOURCES})
+  target_link_libraries(uavnav_long_tests PRIVATE uavnav_lib GTest::gtest_main)
+  target_compile_definitions(uavnav_long_tests PRIVATE UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>")
+  gtest_discover_tests(uavnav_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 3600)
+endif()
