@@ -1,7 +1,57 @@
+// `uavnav simulate`: run a policy over test episodes and print each metric's mean and 95% CI.
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "commands.hpp"
+#include "config_options.hpp"
+#include "uavnav/experiments/simulate.hpp"
 
 namespace uavnav::cli {
+namespace {
 
-void register_simulate_command(CLI::App& app) { (void)app; }
+struct SimulateArgs {
+  std::string policy;
+  int points = 0;  // 0: scenario.num_points of the config
+  int episodes = 100;
+  std::uint64_t seed = 1;
+  bool json = false;
+  ConfigOptions config;
+};
+
+void run_simulate(const SimulateArgs& args) {
+  ConfigOptions options = args.config;
+  if (args.points > 0) {
+    options.overrides.push_back("scenario.num_points=" + std::to_string(args.points));
+  }
+  const Config config = options.build();
+  const experiments::SimulateReport report =
+      experiments::simulate(config, args.policy, args.episodes, args.seed);
+  std::cout << (args.json ? experiments::simulate_report_json(report)
+                          : experiments::simulate_report_table(report));
+}
+
+}  // namespace
+
+void register_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Run a policy over test episodes; print each metric's mean and 95% CI");
+  cmd->add_option("--policy", args->policy,
+                  "greedy | random | random-safe | stay | patrol")
+      ->required();
+  cmd->add_option("--points", args->points, "|P|: overrides scenario.num_points")
+      ->check(CLI::Range(2, 1000));
+  cmd->add_option("--episodes", args->episodes, "number of test episodes")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "run seed (graph and test episodes derive from it)")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "print JSON instead of a table");
+  add_config_options(cmd, args->config);
+  cmd->callback([args] { run_simulate(*args); });
+}
 
 }  // namespace uavnav::cli

@@ -6,8 +6,11 @@
 
 #include "commands.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/experiments/job_runner.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{
       "uavnav: UAV base stations relaying IoT data to an edge server; simulator and deep RL "
       "(Abedin et al., data freshness and energy-efficient UAV navigation)."};
@@ -35,4 +38,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int status = run(argc, argv);
+  uavnav::experiments::mpi_finalize();
+  return status;
 }

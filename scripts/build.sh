@@ -4,6 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 sanitize=OFF
-if [ "${UAVNAV_SANITIZE:-0}" = 1 ]; then sanitize=ON; fi
-cmake -S . -B "$build_dir" -G Ninja -DUAVNAV_SANITIZE="$sanitize" >/dev/null
+benchmarks=ON
+if [ "${UAVNAV_SANITIZE:-0}" = 1 ]; then sanitize=ON; benchmarks=OFF; fi
+cmake -S . -B "$build_dir" -G Ninja -DUAVNAV_SANITIZE="$sanitize" \
+  -DUAVNAV_BUILD_BENCHMARKS="$benchmarks" >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

@@ -9,6 +9,9 @@ namespace uavnav::channel {
 double friis_received_power_w(double tx_power_w, double gain_tx_dbi, double gain_rx_dbi,
                               double distance_m, double carrier_freq_hz);
 
+// eq. (7)'s condition: horizontal_distance_m <= range_m (inclusive).
+bool backhaul_in_range(double horizontal_distance_m, double range_m);
+
 // eq. (7): bandwidth_hz log2(1 + P_rx / noise) when horizontal_distance_m <= range_m, else 0.
 double backhaul_capacity_bps(double received_w, double noise_w, double bandwidth_hz,
                              double horizontal_distance_m, double range_m);

@@ -1,7 +1,9 @@
-// TOML serialisation, overrides and validation of Config. The schema in config_io.cpp is the
-// single list of keys: name ("section.key"), type, allowed range and a one-line description.
+// TOML/JSON serialisation, overrides and validation of Config. The schema in config_io.cpp is
+// the single list of keys: name ("section.key"), type, allowed range and a one-line
+// description; everything here derives from it. docs/parts/config.md describes the rules.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,10 +14,11 @@ namespace uavnav {
 
 // One row of the schema, for documentation and `uavnav config --describe`.
 struct ConfigKeyInfo {
-  std::string key;          // "section.name"
-  std::string type;         // "float", "int", "string"
-  std::string allowed;      // human-readable range or choices
-  std::string description;  // with unit
+  std::string key;            // "section.name"
+  std::string type;           // "float", "int", "string"
+  std::string allowed;        // human-readable range or choices
+  std::string description;    // with unit
+  std::string default_value;  // the built-in default, as it is written in TOML
 };
 
 const std::vector<ConfigKeyInfo>& config_schema();
@@ -39,5 +42,15 @@ void validate_config(const Config& config);
 // What every command that takes a scenario does: defaults, then the file (if not empty), then
 // each override in order, then validate_config. Throws ConfigError.
 Config make_config(const std::string& config_path, const std::vector<std::string>& overrides);
+
+// The configuration as {"section": {"key": value}}, for model and result files.
+nlohmann::json config_to_json(const Config& config);
+
+// Reads config_to_json's layout over the defaults (missing keys keep their default), with the
+// same key, type and range rules as TOML, then validates. Throws ConfigError.
+Config config_from_json(const nlohmann::json& json);
+
+// Field-by-field equality over the schema (doubles compared exactly).
+bool operator==(const Config& a, const Config& b);
 
 }  // namespace uavnav

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/core/stats.hpp"
 #include "uavnav/env/metrics.hpp"
@@ -29,5 +30,30 @@ struct MetricSummary {
   MeanCi value;
 };
 std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& episodes);
+
+// The one place that maps a policy spec (`--policy`) to a policy for `game`: a name from
+// env::baseline_policy_names() (a trained model directory is to be added here). Throws
+// ConfigError naming what is allowed.
+std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game);
+
+// What `uavnav simulate` reports.
+struct SimulateReport {
+  std::string policy;
+  std::uint64_t seed = 0;
+  int episodes = 0;
+  int num_points = 0;
+  int num_uavs = 0;
+  int horizon_slots = 0;
+  std::vector<MetricSummary> metrics;
+};
+
+// `uavnav simulate`: the scenario of UavGame(config, seed) (its graph comes from the
+// Stream::kGraph stream of seed), `episodes` test episodes (Stream::kTestEpisode), summarised.
+SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
+                        std::uint64_t seed);
+
+// The report as JSON (fixed key order, deterministic text, trailing newline) and as a table.
+std::string simulate_report_json(const SimulateReport& report);
+std::string simulate_report_table(const SimulateReport& report);
 
 }  // namespace uavnav::experiments

@@ -1,0 +1,25 @@
+// The options every command that takes a configuration shares: --config FILE and
+// --set KEY=VALUE (repeatable). Precedence: built-in defaults, then the file, then each
+// --set in command-line order; the result is validated (docs/parts/config.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+
+namespace uavnav::cli {
+
+struct ConfigOptions {
+  std::string path;                    // --config; empty: built-in defaults only
+  std::vector<std::string> overrides;  // --set, in command-line order
+
+  // make_config(path, overrides); throws ConfigError (exit status 2).
+  Config build() const;
+};
+
+// Adds --config and --set to `command`; `options` must outlive the parse.
+void add_config_options(CLI::App* command, ConfigOptions& options);
+
+}  // namespace uavnav::cli

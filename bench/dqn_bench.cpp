@@ -1,0 +1,83 @@
+// Speed of the learning agents (issue: minibatch updates/s and action selections/s), on the
+// paper's network (2 x 100 hidden ReLU units), 125 joint actions, batch 32, replay M = 200.
+// Compare with shared/anchors/dqn_torch.py run on the same machine (docs/parts/rl.md).
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+#include "uavnav/core/random.hpp"
+#include "uavnav/rl/dqn.hpp"
+
+#ifndef UAVNAV_BENCH_OBS
+#define UAVNAV_BENCH_OBS 16
+#endif
+
+namespace {
+
+using uavnav::AgentConfig;
+using uavnav::Rng;
+using uavnav::rl::Algo;
+using uavnav::rl::DqnAgent;
+
+constexpr int kActions = 125;
+
+// A memory full of random transitions; about 40% of the next-state actions valid.
+void fill(DqnAgent& agent, int obs_size) {
+  Rng rng(3);
+  std::vector<float> s(obs_size), s2(obs_size);
+  std::vector<std::uint8_t> mask(kActions);
+  for (int k = 0; k < agent.memory().capacity(); ++k) {
+    for (auto& x : s) x = static_cast<float>(rng.uniform());
+    for (auto& x : s2) x = static_cast<float>(rng.uniform());
+    for (auto& m : mask) m = rng.uniform() < 0.4 ? 1 : 0;
+    mask[0] = 1;
+    agent.memory().push(s, static_cast<int>(rng.uniform_int(kActions)),
+                        static_cast<float>(rng.uniform(-1, 1)), s2, mask, rng.uniform() < 0.02);
+  }
+}
+
+void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
+  AgentConfig config;
+  config.optimizer = optimizer;
+  const int obs = UAVNAV_BENCH_OBS;
+  DqnAgent agent(algo, config, obs, kActions, 1);
+  fill(agent, obs);
+  uavnav::rl::Batch batch(obs, kActions, agent.batch_size());
+  Rng rng(5);
+  for (auto _ : st) {
+    agent.memory().sample(rng, agent.batch_size(), batch);
+    benchmark::DoNotOptimize(agent.update(batch));
+  }
+  st.counters["updates_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
+                                                    benchmark::Counter::kIsRate);
+}
+
+void BM_UpdateAdamBatch32(benchmark::State& st) { update_bench(st, "adam", Algo::kDqnReplay); }
+void BM_UpdateSgdBatch32(benchmark::State& st) { update_bench(st, "sgd", Algo::kDqnReplay); }
+void BM_UpdateAdamBaselineDqnBatch1(benchmark::State& st) { update_bench(st, "adam", Algo::kDqn); }
+BENCHMARK(BM_UpdateAdamBatch32);
+BENCHMARK(BM_UpdateSgdBatch32);
+BENCHMARK(BM_UpdateAdamBaselineDqnBatch1);
+
+// Single-state greedy action selection: forward of one state + masked argmax.
+void BM_SelectAction(benchmark::State& st) {
+  AgentConfig config;
+  const int obs = UAVNAV_BENCH_OBS;
+  DqnAgent agent(Algo::kDqnReplay, config, obs, kActions, 1);
+  Rng rng(9);
+  std::vector<std::vector<float>> states(64, std::vector<float>(obs));
+  for (auto& s : states) {
+    for (auto& x : s) x = static_cast<float>(rng.uniform());
+  }
+  std::vector<std::uint8_t> mask(kActions, 1);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(agent.greedy_action(states[k++ & 63], mask));
+  }
+  st.counters["actions_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
+                                                    benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SelectAction);
+
+}  // namespace

@@ -1,0 +1,190 @@
+// The UAV-BS relay environment of Sections III-V (OpenSpiel-style Game/State, game.hpp).
+// UavGame is immutable: config, trajectory graph and per-scenario tables. UavState is one
+// episode. The slot order and every definition are in docs/parts/env.md:
+//   1. each UAV flies its move (propulsion energy, eqs. 9-11, via energy::fly_slot);
+//   2. device buffers gain device_rate_bps * slot_s (capped at device_buffer_bits);
+//   3. uplink at the new positions (eqs. 1-5): max-SNR association among UAVs within
+//      coverage, subchannels 0,1,2.. per UAV in device order, co-channel interference from the
+//      other UAVs' devices with the same subchannel index; a UAV that receives > 0 bits from a
+//      device of point q holds a packet from q stamped with the current slot;
+//   4. backhaul (eqs. 6-8): a UAV within range of b delivers what it carries;
+//   5. AoI at b (eqs. 13-14), EE (eq. 12), constraints (15)-(18), reward (eq. 19).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+#include "uavnav/env/game.hpp"
+#include "uavnav/env/metrics.hpp"
+#include "uavnav/scenario/scenario.hpp"
+
+namespace uavnav::env {
+
+// What one apply_action did. Per-UAV vectors have num_uavs entries, per-point vectors
+// num_points entries. Valid after the first apply_action of an episode (slot >= 1).
+struct StepRecord {
+  int slot = 0;                       // 1-based index of the slot just played
+  bool trajectory_violated = false;   // (15)
+  bool coverage_violated = false;     // (16), only evaluated at the final slot
+  bool energy_violated = false;       // (17): normalised EE < threshold or a battery emptied
+  bool aoi_violated = false;          // (18): mean normalised AoI > threshold
+  bool battery_emptied = false;       // some battery reached 0 in this slot
+  bool final_slot = false;            // the episode ended with this slot
+  int uncovered_points = 0;           // points never visited so far (penalised at the end)
+  int served_devices = 0;             // associated device-subchannels
+  int successful_uplinks = 0;         // ... with SINR > threshold and > 0 bits
+  double uplink_bits = 0.0;           // all UAVs
+  double delivered_bits = 0.0;        // backhaul, all UAVs
+  double propulsion_energy_j = 0.0;   // all UAVs
+  double backhaul_energy_j = 0.0;     // all UAVs
+  double energy_j = 0.0;              // propulsion + backhaul
+  double ee_bit_per_j = 0.0;          // eq. (12) of the slot
+  double normalised_ee = 0.0;         // ee / ee_ref, capped at 1
+  double mean_normalised_aoi = 0.0;   // over points with devices, b excluded
+  double reward = 0.0;                // eq. (19), incl. the end-of-episode (16) penalty
+  std::vector<int> uav_points;        // after the move
+  std::vector<double> uav_propulsion_energy_j;
+  std::vector<double> uav_backhaul_energy_j;
+  std::vector<double> uav_uplink_bits;
+  std::vector<double> uav_delivered_bits;
+  std::vector<double> point_normalised_aoi;  // 0 for b and for points without devices
+};
+
+class UavState;
+
+class UavGame final : public Game {
+ public:
+  // Scenario from the run's seed: generate_graph(config, graph_seed).
+  UavGame(const Config& config, std::uint64_t graph_seed);
+  // Explicit graph (tests, hand-built cases). Throws ConfigError if it is malformed
+  // (asymmetric, degree > max_degree, altitudes missing...).
+  UavGame(const Config& config, scenario::TrajectoryGraph graph);
+  ~UavGame() override;
+
+  std::unique_ptr<State> new_initial_state(std::uint64_t episode_seed) const override;
+  void reset(State& state, std::uint64_t episode_seed) const override;
+  int num_distinct_actions() const override { return num_actions_; }
+  int observation_size() const override { return observation_size_; }
+  int horizon_slots() const override { return config_.scenario.horizon_slots; }
+
+  // Typed variants; the layout ones take an explicit episode (tests).
+  std::unique_ptr<UavState> new_state(std::uint64_t episode_seed) const;
+  std::unique_ptr<UavState> new_state(const scenario::EpisodeLayout& layout) const;
+  void reset(UavState& state, const scenario::EpisodeLayout& layout) const;
+
+  const Config& config() const { return config_; }
+  const scenario::TrajectoryGraph& graph() const { return graph_; }
+  int num_uavs() const { return num_uavs_; }
+  int num_points() const { return num_points_; }
+  int moves_per_uav() const { return moves_per_uav_; }  // max_degree + 1
+
+  // Joint action = sum_u m_u (max_degree+1)^u, m_u = 0 (stay) or k (k-th neighbour).
+  int encode_action(std::span<const int> moves) const;
+  void decode_action(int joint_action, std::span<int> moves) const;
+  // Point reached from `point` by `move`, or -1 when the move does not exist.
+  int move_target(int point, int move) const;
+  // Reference of the EE normalisation for an episode with `num_devices` devices:
+  // mdp.ee_ref_bit_per_j when > 0, else 2 |I| device_rate_bps / (|U| P_loiter).
+  double ee_ref_bit_per_j(int num_devices) const;
+  double loiter_speed_mps() const { return loiter_speed_mps_; }
+
+ private:
+  friend class UavState;
+  void init_tables();
+
+  Config config_;
+  scenario::TrajectoryGraph graph_;
+  int num_uavs_ = 0;
+  int num_points_ = 0;
+  int moves_per_uav_ = 0;
+  int num_actions_ = 0;
+  int observation_size_ = 0;
+  bool rich_observation_ = true;
+  double loiter_speed_mps_ = 0.0;
+  double loiter_power_w_ = 0.0;
+  // Per-scenario tables (see uav_env.cpp).
+  std::vector<int> move_target_;            // [point * moves_per_uav + move] -> point or -1
+  std::vector<int> move_speed_id_;          // same index -> speed class (0 = loiter)
+  std::vector<double> speed_class_mps_;     // speed of each class
+  std::vector<double> flight_energy_j_;     // [prev_class * num_classes + class]
+  std::vector<double> flight_speed_mps_;    // speed after that transition
+  std::vector<double> backhaul_capacity_bps_;  // [point * num_uavs + u], eq. (7)
+  std::vector<int> action_digit_;           // [joint * num_uavs + u] -> move of UAV u
+};
+
+class UavState final : public State {
+ public:
+  explicit UavState(const UavGame& game);
+  ~UavState() override;
+
+  int num_distinct_actions() const override { return game_->num_actions_; }
+  void legal_actions_mask(std::span<std::uint8_t> mask) const override;
+  bool is_legal(int joint_action) const override;
+  double apply_action(int joint_action) override;
+  bool is_terminal() const override { return terminal_; }
+  int time_slot() const override { return t_; }
+  void observation(std::span<float> out) const override;
+  std::unique_ptr<State> clone() const override;
+  void copy_from(const State& other) override;
+
+  const UavGame& game() const { return *game_; }
+  const scenario::EpisodeLayout& layout() const;
+  int num_uavs() const { return game_->num_uavs_; }
+  int uav_point(int u) const { return uav_point_[u]; }
+  double uav_speed_mps(int u) const;
+  double battery_j(int u) const { return battery_j_[u]; }
+  bool uav_alive(int u) const { return battery_j_[u] > 0.0; }
+  // Legal moves of UAV u now: 0..degree(point), or only 0 when its battery is empty.
+  int num_moves(int u) const;
+  // First UAV to be at point p this episode (start points count), or -1. For b: the first
+  // UAV at b (b is shared; (15) never applies to it).
+  int point_owner(int p) const { return owner_[p]; }
+  bool point_visited(int p) const { return owner_[p] >= 0; }
+  int uncovered_points() const;
+  // Would this (legal) joint action violate (15)? Does not change the state.
+  bool would_violate_trajectory(int joint_action) const;
+  double device_buffer_bits(int device) const { return buffer_bits_[device]; }
+  double carried_bits(int u) const { return carried_bits_[u]; }
+  // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
+  int carried_stamp(int u, int p) const { return carried_stamp_[u * game_->num_points_ + p]; }
+  // Stamp of the freshest packet from p delivered to b (0 before any: AoI starts at 0).
+  int delivered_stamp(int p) const { return delivered_stamp_[p]; }
+  double normalised_aoi(int p) const;  // current, eq. (13) / aoi_ref_slots, capped at 1
+  double mean_normalised_aoi() const;  // over points with devices, b excluded
+  const StepRecord& last_step() const { return record_; }
+  // Metrics of the slots played so far (definitions: docs/parts/env.md).
+  EpisodeMetrics metrics() const;
+
+ private:
+  friend class UavGame;
+  struct Episode;  // immutable per-episode data, shared by clones
+  void reset_from(std::shared_ptr<const Episode> episode);
+
+  const UavGame* game_;
+  std::shared_ptr<const Episode> episode_;
+  int t_ = 0;
+  bool terminal_ = false;
+  std::vector<int> uav_point_;
+  std::vector<int> uav_speed_class_;
+  std::vector<double> battery_j_;
+  std::vector<int> owner_;               // per point
+  std::vector<std::uint32_t> visitors_;  // per point: bit u = UAV u has been there
+  std::vector<double> buffer_bits_;      // per device
+  std::vector<double> carried_bits_;     // per UAV
+  std::vector<int> carried_stamp_;       // [u * P + p]
+  std::vector<int> delivered_stamp_;     // per point
+  int served_capacity_ = 0;              // row length of served_scratch_
+  std::vector<int> served_scratch_;      // [u * capacity + k]: device on subchannel k
+  std::vector<int> served_count_;        // per UAV
+  StepRecord record_;
+  // Running sums for metrics() and the observation.
+  double sum_reward_ = 0.0, sum_aoi_ = 0.0, sum_ee_ = 0.0, sum_nee_ = 0.0;
+  double sum_uplink_bits_ = 0.0, sum_delivered_bits_ = 0.0, sum_energy_j_ = 0.0;
+  double sum_successful_uplinks_ = 0.0;
+  int n_trajectory_ = 0, n_energy_ = 0, n_aoi_ = 0;
+};
+
+}  // namespace uavnav::env

@@ -1,0 +1,79 @@
+// Experiments as data (configs/experiments/*.toml): a sweep axis with values, the algorithms,
+// the seeds and the budget. Expanding an experiment gives independent jobs, one per
+// (axis value, algorithm, seed); identical jobs of different experiments share one key.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+
+namespace uavnav::experiments {
+
+struct Budget {
+  int seeds = 5;
+  int train_episodes = 500;
+  int test_episodes = 100;
+};
+
+struct ExperimentSpec {
+  std::string name;        // "table2", "fig3-7", ...
+  std::string kind;        // "table" or "figure"
+  std::string title;
+  std::string axis;        // a config key, e.g. "agent.gamma"
+  std::string axis_label;
+  std::vector<double> values;
+  std::vector<std::string> algorithms;
+  std::vector<std::string> metrics;        // names from env::metric_infos()
+  std::vector<std::string> figures;        // one per metric for figures
+  std::vector<std::string> metric_labels;  // axis labels of the figures
+  bool normalise_by_last = false;          // Table III: divide by the value at the last point
+  std::vector<std::string> overrides;      // "key=value", applied before the axis value
+  Budget budget;
+  Budget quick;
+  // Published values: metric -> algorithm -> one value per axis value (tables).
+  std::map<std::string, std::map<std::string, std::vector<double>>> paper_values;
+  // Published gaps: metric -> "baseline@axis" -> percent (dqn-replay over the baseline).
+  std::map<std::string, std::map<std::string, double>> paper_gaps;
+  std::string source_path;
+};
+
+// Parses one experiment file; throws ConfigError naming the file and key on bad input.
+ExperimentSpec load_experiment(const std::string& path);
+// Every *.toml under `dir`, sorted by name.
+std::vector<ExperimentSpec> load_experiments(const std::string& dir);
+
+struct JobSpec {
+  std::string key;          // stable id: hash of everything that determines the result
+  std::string algorithm;    // "dqn-replay", "dqn", "greedy", "random", ...
+  Config config;            // full config of this point (axis value applied)
+  int seed_index = 0;
+  std::uint64_t seed = 0;   // run seed: graph, training and test episodes derive from it
+  int train_episodes = 0;
+  int test_episodes = 0;
+  bool record_trajectory = false;  // keep test episode 0's UAV paths (for the maps)
+  std::string description;  // human-readable, for logs
+};
+
+// The jobs of one experiment in (axis value, algorithm, seed) order.
+std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
+                                     std::uint64_t base_seed, int seeds_override,
+                                     const std::vector<std::string>& extra_overrides);
+
+// The jobs of the given experiments, deduplicated by key, in a canonical order.
+// base_seed is the user's seed; seed s of every point is derive_seed(base_seed, stream, s),
+// so all algorithms at a point share graphs and test episodes (a paired comparison).
+std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
+                                 std::uint64_t base_seed, int seeds_override,
+                                 const std::vector<std::string>& extra_overrides);
+
+// The config of an experiment point (overrides, extra overrides, axis value), validated.
+Config point_config(const ExperimentSpec& spec, double axis_value,
+                    const std::vector<std::string>& extra_overrides);
+
+// Formats an axis value as in the files ("0.7", "14").
+std::string format_axis_value(double value);
+
+}  // namespace uavnav::experiments

@@ -1,0 +1,63 @@
+// `uavnav reproduce` and `uavnav sweep`: the paper's tables and figures over many seeds.
+// Output directory layout (docs/reproduce.md):
+//   jobs/<key>.json     one finished job each (resumability)
+//   runs.json           every job's raw metrics, in canonical order
+//   csv/<name>.csv      one per table and figure: axis_value,algorithm,metric,mean,ci95,n
+//   training_curves.csv test return vs training episodes, per algorithm and seed
+//   trajectories/*.json one test episode per algorithm at |P| = 14 (for the maps)
+//   figures/*.png|pdf   drawn by scripts/plot_results.py from the CSVs
+//   report.md           our numbers beside the paper's, and which claims they support
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "uavnav/core/stats.hpp"
+#include "uavnav/experiments/experiment.hpp"
+#include "uavnav/experiments/job_runner.hpp"
+
+namespace uavnav::experiments {
+
+struct ReproduceOptions {
+  std::vector<std::string> experiments{"all"};  // names, or "all"
+  std::vector<std::string> experiment_files;    // explicit files (sweep --config)
+  std::string experiments_dir;                  // default: <source>/configs/experiments
+  std::string out_dir;
+  std::uint64_t seed = 1;
+  int seeds = 0;  // 0: the experiment's budget
+  int jobs = 0;   // threads; 0: all cores
+  bool quick = false;
+  bool plot = true;
+  bool progress_bar = false;
+  std::vector<std::string> overrides;  // applied to every point
+  std::string python = "python3";
+};
+
+// One job: trains (learning algorithms) and tests a policy; returns its raw result JSON
+// (metrics averaged over the test episodes, training curve, optional trajectory).
+nlohmann::json run_reproduction_job(const JobSpec& job);
+
+// One row of a table/figure CSV.
+struct SeriesPoint {
+  double axis_value = 0.0;
+  std::string algorithm;
+  std::string metric;
+  MeanCi value;
+};
+
+// Mean and CI over seeds of each metric, algorithm and axis value of one experiment.
+// `jobs` is experiment_jobs(spec, ...) and results_by_key holds their results.
+std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                                   const std::map<std::string, nlohmann::json>& results_by_key);
+
+// Runs everything and writes the output directory. Returns the process exit status.
+// Only MPI rank 0 writes the aggregated outputs.
+int reproduce(const ReproduceOptions& options, const JobFunction& job_fn);
+
+// The default experiments directory (configs/experiments of the source tree).
+std::string default_experiments_dir();
+
+}  // namespace uavnav::experiments

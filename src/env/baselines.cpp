@@ -1,0 +1,308 @@
+#include "uavnav/env/baselines.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "uavnav/core/error.hpp"
+#include "uavnav/env/uav_env.hpp"
+#include "uavnav/scenario/scenario.hpp"
+
+namespace uavnav::env {
+namespace {
+
+// Fills `candidates` with the valid joint actions of `state`.
+void valid_actions(const State& state, std::vector<std::uint8_t>& mask,
+                   std::vector<int>& candidates) {
+  mask.resize(static_cast<std::size_t>(state.num_distinct_actions()));
+  state.legal_actions_mask(mask);
+  candidates.clear();
+  for (std::size_t a = 0; a < mask.size(); ++a) {
+    if (mask[a] != 0) candidates.push_back(static_cast<int>(a));
+  }
+  if (candidates.empty()) throw std::logic_error("state has no valid joint action");
+}
+
+}  // namespace
+
+// ---- random -------------------------------------------------------------------------------
+
+void RandomPolicy::begin_episode(std::uint64_t episode_seed) {
+  rng_.reseed(derive_seed(episode_seed, Stream::kPolicy));
+}
+
+int RandomPolicy::select_action(const State& state) {
+  valid_actions(state, mask_, candidates_);
+  return candidates_[rng_.uniform_int(static_cast<std::uint32_t>(candidates_.size()))];
+}
+
+// ---- stay ---------------------------------------------------------------------------------
+
+int StayPolicy::select_action(const State& state) {
+  (void)state;
+  return 0;
+}
+
+// ---- greedy -------------------------------------------------------------------------------
+
+int GreedyPolicy::select_action(const State& state) {
+  if (!scratch_) scratch_ = state.clone();
+  mask_.resize(static_cast<std::size_t>(state.num_distinct_actions()));
+  state.legal_actions_mask(mask_);
+  int best_action = -1;
+  double best_reward = -std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < mask_.size(); ++a) {
+    if (mask_[a] == 0) continue;
+    scratch_->copy_from(state);
+    const double reward = scratch_->apply_action(static_cast<int>(a));
+    if (reward > best_reward) {  // strict: ties keep the lowest index
+      best_reward = reward;
+      best_action = static_cast<int>(a);
+    }
+  }
+  if (best_action < 0) throw std::logic_error("greedy: state has no valid joint action");
+  last_best_reward_ = best_reward;
+  return best_action;
+}
+
+// ---- random-safe --------------------------------------------------------------------------
+
+namespace {
+
+const UavState& as_uav_state(const State& state, const char* policy) {
+  const auto* uav = dynamic_cast<const UavState*>(&state);
+  if (uav == nullptr) {
+    throw std::invalid_argument(std::string(policy) + " policy needs a UavState");
+  }
+  return *uav;
+}
+
+}  // namespace
+
+RandomSafePolicy::RandomSafePolicy(const UavGame& game) : game_(game) {}
+
+void RandomSafePolicy::begin_episode(std::uint64_t episode_seed) {
+  rng_.reseed(derive_seed(episode_seed, Stream::kPolicy));
+}
+
+int RandomSafePolicy::select_action(const State& state) {
+  const UavState& uav = as_uav_state(state, "random-safe");
+  if (&uav.game() != &game_) throw std::invalid_argument("random-safe: state of another game");
+  valid_actions(state, mask_, candidates_);
+  targets_.clear();
+  for (const int a : candidates_) {
+    if (!uav.would_violate_trajectory(a)) targets_.push_back(a);
+  }
+  if (targets_.empty()) return 0;  // all-stay enters no point
+  return targets_[rng_.uniform_int(static_cast<std::uint32_t>(targets_.size()))];
+}
+
+// ---- patrol -------------------------------------------------------------------------------
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Dijkstra by link length from `source` over the points with allowed[p] != 0; ties go to the
+// lower point index (first settled, then lower parent). parent[source] = -1, unreachable -2.
+void shortest_path_tree(const scenario::TrajectoryGraph& graph, int source,
+                        const std::vector<std::uint8_t>& allowed, std::vector<int>& parent,
+                        std::vector<double>& dist) {
+  const int n = graph.num_points();
+  parent.assign(static_cast<std::size_t>(n), -2);
+  dist.assign(static_cast<std::size_t>(n), kInf);
+  std::vector<std::uint8_t> done(static_cast<std::size_t>(n), 0);
+  dist[source] = 0.0;
+  parent[source] = -1;
+  for (int iter = 0; iter < n; ++iter) {
+    int best = -1;
+    for (int p = 0; p < n; ++p) {
+      if (done[p] == 0 && dist[p] < kInf && (best < 0 || dist[p] < dist[best])) best = p;
+    }
+    if (best < 0) break;
+    done[best] = 1;
+    for (const scenario::Link& link : graph.adjacency[best]) {
+      if (allowed[link.to] == 0 || done[link.to] != 0) continue;
+      const double d = dist[best] + link.length_m;
+      if (d < dist[link.to] || (d == dist[link.to] && best < parent[link.to])) {
+        dist[link.to] = d;
+        parent[link.to] = best;
+      }
+    }
+  }
+}
+
+// Path from p up to the root of `parent` (excluding p, including the root).
+std::vector<int> path_to_root(const std::vector<int>& parent, int p) {
+  std::vector<int> path;
+  for (int q = parent[p]; q >= 0; q = parent[q]) path.push_back(q);
+  return path;
+}
+
+}  // namespace
+
+PatrolPolicy::PatrolPolicy(const UavGame& game, int dwell_slots)
+    : game_(game), dwell_slots_(dwell_slots) {
+  if (dwell_slots < 1) throw ConfigError("patrol: dwell_slots must be >= 1");
+}
+
+void PatrolPolicy::begin_episode(std::uint64_t episode_seed) {
+  (void)episode_seed;
+  planned_ = false;
+}
+
+// Partition of the non-b points into one region per UAV (each region plus b connected and
+// holding the UAV's start point), then one cycle per UAV over its region.
+void PatrolPolicy::plan(const UavState& state) {
+  const scenario::TrajectoryGraph& graph = game_.graph();
+  const int n = graph.num_points();
+  const int num_uavs = game_.num_uavs();
+  const int b = scenario::kBsPoint;
+  std::vector<int> region(static_cast<std::size_t>(n), -1);  // owning UAV per point
+  std::vector<int> start(static_cast<std::size_t>(num_uavs));
+  for (int u = 0; u < num_uavs; ++u) {
+    start[u] = state.uav_point(u);
+    if (start[u] != b) region[start[u]] = u;
+  }
+  std::vector<int> parent;
+  std::vector<double> dist;
+  std::vector<std::uint8_t> allowed(static_cast<std::size_t>(n));
+  // 1. Each UAV claims a shortest path from its start to b through unclaimed points. When
+  //    every such path is blocked it flies the plain shortest path (and may break (15)).
+  std::vector<std::vector<std::uint8_t>> transit(static_cast<std::size_t>(num_uavs),
+                                                 std::vector<std::uint8_t>(n, 0));
+  for (int u = 0; u < num_uavs; ++u) {
+    if (start[u] == b) continue;
+    for (int p = 0; p < n; ++p) allowed[p] = (p == b || region[p] < 0 || region[p] == u);
+    shortest_path_tree(graph, b, allowed, parent, dist);
+    if (parent[start[u]] == -2) {
+      std::fill(allowed.begin(), allowed.end(), 1);
+      shortest_path_tree(graph, b, allowed, parent, dist);
+    }
+    for (const int q : path_to_root(parent, start[u])) {
+      if (q == b) continue;
+      if (region[q] < 0) region[q] = u;
+      if (region[q] != u) transit[u][q] = 1;
+    }
+  }
+  // 2. Grow the regions: the UAV with the fewest points takes its frontier point closest to
+  //    b (ties: lower UAV, then lower point index).
+  std::fill(allowed.begin(), allowed.end(), 1);
+  shortest_path_tree(graph, b, allowed, parent, dist);
+  const std::vector<double> dist_to_b = dist;
+  std::vector<int> load(static_cast<std::size_t>(num_uavs), 0);
+  for (int p = 0; p < n; ++p) {
+    if (region[p] >= 0) ++load[region[p]];
+  }
+  for (;;) {
+    int best_uav = -1;
+    int best_point = -1;
+    for (int u = 0; u < num_uavs; ++u) {
+      int frontier = -1;
+      for (int p = 0; p < n; ++p) {
+        if (p != b && region[p] != u) continue;
+        for (const scenario::Link& link : graph.adjacency[p]) {
+          const int q = link.to;
+          if (q == b || region[q] >= 0) continue;
+          if (frontier < 0 || dist_to_b[q] < dist_to_b[frontier] ||
+              (dist_to_b[q] == dist_to_b[frontier] && q < frontier)) {
+            frontier = q;
+          }
+        }
+      }
+      if (frontier >= 0 && (best_uav < 0 || load[u] < load[best_uav])) {
+        best_uav = u;
+        best_point = frontier;
+      }
+    }
+    if (best_uav < 0) break;
+    region[best_point] = best_uav;
+    ++load[best_uav];
+  }
+  // 3. Per UAV: shortest-path tree of its region (plus b and transit points) rooted at b;
+  //    targets in depth-first preorder (children by index); cycle = b -> p, dwell, p -> b.
+  assigned_points_.assign(static_cast<std::size_t>(num_uavs), {});
+  cycles_.assign(static_cast<std::size_t>(num_uavs), {});
+  approach_.assign(static_cast<std::size_t>(num_uavs), {});
+  cursor_.assign(static_cast<std::size_t>(num_uavs), 0);
+  on_cycle_.assign(static_cast<std::size_t>(num_uavs), false);
+  for (int u = 0; u < num_uavs; ++u) {
+    for (int p = 0; p < n; ++p) allowed[p] = (p == b || region[p] == u || transit[u][p] != 0);
+    shortest_path_tree(graph, b, allowed, parent, dist);
+    std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
+    for (int p = 0; p < n; ++p) {
+      if (parent[p] >= 0) children[parent[p]].push_back(p);
+    }
+    std::vector<int> stack = {b};
+    while (!stack.empty()) {
+      const int p = stack.back();
+      stack.pop_back();
+      if (p != b && region[p] == u) assigned_points_[u].push_back(p);
+      for (auto it = children[p].rbegin(); it != children[p].rend(); ++it) stack.push_back(*it);
+    }
+    for (const int target : assigned_points_[u]) {
+      std::vector<int> up = path_to_root(parent, target);  // ... , b
+      for (auto it = up.rbegin() + 1; it != up.rend(); ++it) cycles_[u].push_back(*it);
+      for (int k = 0; k < dwell_slots_; ++k) cycles_[u].push_back(target);
+      for (const int q : up) cycles_[u].push_back(q);
+    }
+    if (start[u] != b) approach_[u] = path_to_root(parent, start[u]);
+  }
+  planned_ = true;
+}
+
+int PatrolPolicy::next_point(int uav, int current_point) {
+  if (!on_cycle_[uav]) {
+    if (cursor_[uav] < approach_[uav].size()) return approach_[uav][cursor_[uav]++];
+    on_cycle_[uav] = true;
+    cursor_[uav] = 0;
+  }
+  const std::vector<int>& cycle = cycles_[uav];
+  if (cycle.empty()) return current_point;
+  const int next = cycle[cursor_[uav]];
+  cursor_[uav] = (cursor_[uav] + 1) % cycle.size();
+  return next;
+}
+
+int PatrolPolicy::select_action(const State& state) {
+  const UavState& uav = as_uav_state(state, "patrol");
+  if (&uav.game() != &game_) throw std::invalid_argument("patrol: state of another game");
+  if (!planned_ || state.time_slot() == 0) plan(uav);
+  const scenario::TrajectoryGraph& graph = game_.graph();
+  std::vector<int>& moves = moves_;
+  moves.assign(static_cast<std::size_t>(game_.num_uavs()), 0);
+  for (int u = 0; u < game_.num_uavs(); ++u) {
+    const int here = uav.uav_point(u);
+    const int next = next_point(u, here);
+    if (next == here || uav.num_moves(u) <= 1) continue;
+    const std::vector<scenario::Link>& links = graph.adjacency[here];
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      if (links[k].to == next) moves[u] = static_cast<int>(k) + 1;
+    }
+  }
+  return game_.encode_action(moves);
+}
+
+// ---- factory ------------------------------------------------------------------------------
+
+const std::vector<std::string>& baseline_policy_names() {
+  static const std::vector<std::string> kNames = {"greedy", "random", "random-safe", "stay",
+                                                  "patrol"};
+  return kNames;
+}
+
+std::unique_ptr<Policy> make_baseline_policy(const std::string& name, const UavGame& game) {
+  if (name == "greedy") return std::make_unique<GreedyPolicy>();
+  if (name == "random") return std::make_unique<RandomPolicy>();
+  if (name == "random-safe") return std::make_unique<RandomSafePolicy>(game);
+  if (name == "stay") return std::make_unique<StayPolicy>();
+  if (name == "patrol") return std::make_unique<PatrolPolicy>(game);
+  std::ostringstream allowed;
+  for (std::size_t k = 0; k < baseline_policy_names().size(); ++k) {
+    allowed << (k > 0 ? ", " : "") << baseline_policy_names()[k];
+  }
+  throw ConfigError("policy '" + name + "' is unknown; allowed: " + allowed.str());
+}
+
+}  // namespace uavnav::env

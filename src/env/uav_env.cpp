@@ -1,0 +1,753 @@
+// The UAV-BS relay environment: slot dynamics of Sections III-V as model-notes fixes them.
+// The slot order and every definition are documented in docs/parts/env.md.
+#include "uavnav/env/uav_env.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "uavnav/channel/air_to_ground.hpp"
+#include "uavnav/channel/backhaul.hpp"
+#include "uavnav/channel/units.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/core/random.hpp"
+#include "uavnav/energy/propulsion.hpp"
+
+namespace uavnav::env {
+
+using scenario::kBsPoint;
+
+// Immutable per-episode data, shared by a state and its clones (copy_from copies a pointer).
+struct UavState::Episode {
+  scenario::EpisodeLayout layout;
+  int num_devices = 0;
+  int num_device_points = 0;             // points other than b with >= 1 device
+  double ee_ref_bit_per_j = 1.0;
+  double subchannel_bandwidth_hz = 0.0;  // beta_u / |I|, eq. (5)
+  double bits_per_log2_unit = 0.0;       // subchannel bandwidth * slot_s
+  std::vector<int> device_point;         // per device
+  std::vector<std::uint8_t> point_has_devices;  // per point (b: 0)
+  std::vector<int> cov_start;            // CSR: devices within coverage of point p
+  std::vector<int> cov_devices;          //   (horizontal distance <= coverage_radius_m)
+  std::vector<std::uint8_t> in_coverage;  // [p * I + i]
+  std::vector<double> gain_w;            // [(p * U + u) * I + i]: eq. (3) received power
+};
+
+namespace {
+
+// Lower bound of log2(1 + x) for x >= 1: the binary exponent of x (floor(log2 x)).
+inline double log2_1p_lower_bound(double x) {
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return static_cast<double>(static_cast<int>((bits >> 52) & 0x7FF) - 1023);
+}
+
+void check_explicit_graph(const scenario::TrajectoryGraph& g, const Config& config) {
+  const int n = g.num_points();
+  if (n < 1 || static_cast<int>(g.adjacency.size()) != n)
+    throw ConfigError("explicit graph: points and adjacency sizes differ or are empty");
+  if (g.num_uavs() < 1 || g.num_uavs() > n)
+    throw ConfigError("explicit graph: needs 1..num_points UAV altitudes");
+  const double max_link_m = config.propulsion.max_speed_mps * config.scenario.slot_s;
+  for (int p = 0; p < n; ++p) {
+    if (g.degree(p) > g.max_degree)
+      throw ConfigError("explicit graph: point " + std::to_string(p) + " exceeds max_degree");
+    for (size_t k = 0; k < g.adjacency[p].size(); ++k) {
+      const scenario::Link& l = g.adjacency[p][k];
+      if (l.to < 0 || l.to >= n || l.to == p || (k > 0 && g.adjacency[p][k - 1].to >= l.to) ||
+          g.link_length_m(l.to, p) != l.length_m || !(l.length_m > 0.0) ||
+          l.length_m > max_link_m)
+        throw ConfigError("explicit graph: bad link at point " + std::to_string(p) +
+                          " (must be symmetric, sorted, 0 < length <= max_speed_mps * slot_s)");
+    }
+  }
+  for (double h : g.uav_altitudes_m)
+    if (!(h > 0.0)) throw ConfigError("explicit graph: UAV altitudes must be > 0");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// UavGame
+
+UavGame::UavGame(const Config& config, std::uint64_t graph_seed)
+    : UavGame(config, scenario::generate_graph(config, graph_seed)) {}
+
+UavGame::UavGame(const Config& config, scenario::TrajectoryGraph graph)
+    : config_(config), graph_(std::move(graph)) {
+  check_explicit_graph(graph_, config_);
+  init_tables();
+}
+
+UavGame::~UavGame() = default;
+
+void UavGame::init_tables() {
+  const auto& sc = config_.scenario;
+  const auto& prop = config_.propulsion;
+  num_uavs_ = graph_.num_uavs();
+  num_points_ = graph_.num_points();
+  moves_per_uav_ = graph_.max_degree + 1;
+  double actions = 1.0;
+  for (int u = 0; u < num_uavs_; ++u) actions *= moves_per_uav_;
+  if (actions > (1 << 22))
+    throw ConfigError("(scenario.max_degree + 1)^scenario.num_uavs = " + std::to_string(actions) +
+                      " joint actions: too many (at most 2^22)");
+  num_actions_ = static_cast<int>(actions);
+  if (num_uavs_ > 32) throw ConfigError("scenario.num_uavs must be <= 32");
+  if (config_.mdp.observation == "rich")
+    rich_observation_ = true;
+  else if (config_.mdp.observation == "paper")
+    rich_observation_ = false;
+  else
+    throw ConfigError("mdp.observation = \"" + config_.mdp.observation +
+                      "\": must be \"rich\" or \"paper\"");
+  if (!(sc.slot_s > 0.0) || sc.horizon_slots < 1)
+    throw ConfigError("scenario.slot_s must be > 0 and scenario.horizon_slots >= 1");
+  if (!(config_.mdp.aoi_ref_slots > 0.0)) throw ConfigError("mdp.aoi_ref_slots must be > 0");
+  if (!(prop.battery_j > 0.0)) throw ConfigError("propulsion.battery_j must be > 0");
+  observation_size_ = 3 * num_uavs_ + 4;
+  if (rich_observation_) observation_size_ += 2 * num_points_ + 2 * num_uavs_ + 1;
+
+  loiter_speed_mps_ = energy::min_power_speed_mps(prop);
+  loiter_power_w_ = energy::fixed_wing_power_w(loiter_speed_mps_, 0.0, prop);
+
+  // Speed classes: 0 = loiter, 1 + k = the k-th undirected link (lower endpoint first).
+  speed_class_mps_.assign(1, loiter_speed_mps_);
+  std::vector<double> class_length_m{0.0};
+  std::vector<int> link_class(static_cast<size_t>(num_points_) * num_points_, -1);
+  for (int a = 0; a < num_points_; ++a)
+    for (const auto& l : graph_.adjacency[a])
+      if (a < l.to) {
+        link_class[a * num_points_ + l.to] = link_class[l.to * num_points_ + a] =
+            static_cast<int>(class_length_m.size());
+        class_length_m.push_back(l.length_m);
+        speed_class_mps_.push_back(l.length_m / sc.slot_s);
+      }
+  const int num_classes = static_cast<int>(speed_class_mps_.size());
+  move_target_.assign(static_cast<size_t>(num_points_) * moves_per_uav_, -1);
+  move_speed_id_.assign(move_target_.size(), -1);
+  for (int p = 0; p < num_points_; ++p) {
+    move_target_[p * moves_per_uav_] = p;
+    move_speed_id_[p * moves_per_uav_] = 0;
+    for (int k = 0; k < graph_.degree(p); ++k) {
+      const int q = graph_.adjacency[p][k].to;
+      move_target_[p * moves_per_uav_ + k + 1] = q;
+      move_speed_id_[p * moves_per_uav_ + k + 1] = link_class[p * num_points_ + q];
+    }
+  }
+  // eqs. (9)-(11): energy of a slot depends on the link flown and the previous speed only.
+  flight_energy_j_.assign(static_cast<size_t>(num_classes) * num_classes, 0.0);
+  flight_speed_mps_.assign(flight_energy_j_.size(), 0.0);
+  for (int prev = 0; prev < num_classes; ++prev)
+    for (int c = 0; c < num_classes; ++c) {
+      const energy::SlotFlight f =
+          energy::fly_slot(class_length_m[c], speed_class_mps_[prev], sc.slot_s, prop);
+      flight_energy_j_[prev * num_classes + c] = f.energy_j;
+      flight_speed_mps_[prev * num_classes + c] = f.speed_mps;
+    }
+  // eqs. (6)-(7): backhaul capacity of UAV u at point p.
+  const auto& bh = config_.backhaul;
+  const double bh_tx_w = channel::dbm_to_w(bh.tx_power_dbm);
+  const double bh_noise_w = channel::dbm_to_w(bh.noise_dbm);
+  backhaul_capacity_bps_.assign(static_cast<size_t>(num_points_) * num_uavs_, 0.0);
+  const scenario::Point& b = graph_.points[kBsPoint];
+  for (int p = 0; p < num_points_; ++p) {
+    const double ground_m =
+        std::hypot(graph_.points[p].x_m - b.x_m, graph_.points[p].y_m - b.y_m);
+    for (int u = 0; u < num_uavs_; ++u) {
+      const double dist_m = std::hypot(ground_m, graph_.uav_altitudes_m[u]);
+      const double rx_w = channel::friis_received_power_w(bh_tx_w, bh.gain_tx_dbi, bh.gain_rx_dbi,
+                                                          dist_m, bh.carrier_freq_hz);
+      backhaul_capacity_bps_[p * num_uavs_ + u] =
+          channel::backhaul_capacity_bps(rx_w, bh_noise_w, bh.bandwidth_hz, ground_m, bh.range_m);
+    }
+  }
+  action_digit_.resize(static_cast<size_t>(num_actions_) * num_uavs_);
+  for (int a = 0; a < num_actions_; ++a) {
+    int rest = a;
+    for (int u = 0; u < num_uavs_; ++u) {
+      action_digit_[a * num_uavs_ + u] = rest % moves_per_uav_;
+      rest /= moves_per_uav_;
+    }
+  }
+}
+
+int UavGame::encode_action(std::span<const int> moves) const {
+  if (static_cast<int>(moves.size()) != num_uavs_)
+    throw std::invalid_argument("encode_action: one move per UAV expected");
+  int a = 0;
+  for (int u = num_uavs_ - 1; u >= 0; --u) {
+    if (moves[u] < 0 || moves[u] >= moves_per_uav_)
+      throw std::invalid_argument("encode_action: move out of range");
+    a = a * moves_per_uav_ + moves[u];
+  }
+  return a;
+}
+
+void UavGame::decode_action(int joint_action, std::span<int> moves) const {
+  if (joint_action < 0 || joint_action >= num_actions_ ||
+      static_cast<int>(moves.size()) != num_uavs_)
+    throw std::invalid_argument("decode_action: bad joint action or span size");
+  for (int u = 0; u < num_uavs_; ++u) moves[u] = action_digit_[joint_action * num_uavs_ + u];
+}
+
+int UavGame::move_target(int point, int move) const {
+  if (point < 0 || point >= num_points_ || move < 0 || move >= moves_per_uav_) return -1;
+  return move_target_[point * moves_per_uav_ + move];
+}
+
+double UavGame::ee_ref_bit_per_j(int num_devices) const {
+  if (config_.mdp.ee_ref_bit_per_j > 0.0) return config_.mdp.ee_ref_bit_per_j;
+  // All generated data collected (uplink) and delivered (backhaul), both counted by eq. (12),
+  // at the cheapest flight power of every UAV (loitering).
+  const double ref = 2.0 * num_devices * config_.data.device_rate_bps / (num_uavs_ * loiter_power_w_);
+  return ref > 0.0 ? ref : 1.0;
+}
+
+std::unique_ptr<State> UavGame::new_initial_state(std::uint64_t episode_seed) const {
+  return new_state(episode_seed);
+}
+
+std::unique_ptr<UavState> UavGame::new_state(std::uint64_t episode_seed) const {
+  auto state = std::make_unique<UavState>(*this);
+  reset(*state, scenario::draw_episode(graph_, config_, episode_seed));
+  return state;
+}
+
+std::unique_ptr<UavState> UavGame::new_state(const scenario::EpisodeLayout& layout) const {
+  auto state = std::make_unique<UavState>(*this);
+  reset(*state, layout);
+  return state;
+}
+
+void UavGame::reset(State& state, std::uint64_t episode_seed) const {
+  auto* s = dynamic_cast<UavState*>(&state);
+  if (s == nullptr || s->game_ != this)
+    throw std::invalid_argument("UavGame::reset: state of another game");
+  reset(*s, scenario::draw_episode(graph_, config_, episode_seed));
+}
+
+void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
+  if (s.game_ != this) throw std::invalid_argument("UavGame::reset: state of another game");
+  const int P = num_points_, U = num_uavs_;
+  const int I = static_cast<int>(layout.devices.size());
+  if (static_cast<int>(layout.uav_start_points.size()) != U)
+    throw std::invalid_argument("layout: one start point per UAV expected");
+  for (int u = 0; u < U; ++u) {
+    const int p = layout.uav_start_points[u];
+    if (p < 0 || p >= P) throw std::invalid_argument("layout: start point out of range");
+    for (int v = 0; v < u; ++v)
+      if (layout.uav_start_points[v] == p)
+        throw std::invalid_argument("layout: start points must be distinct");
+  }
+  for (const auto& d : layout.devices)
+    if (d.point < 0 || d.point >= P) throw std::invalid_argument("layout: device point out of range");
+
+  // Reuse the episode storage unless a clone still shares it.
+  std::shared_ptr<UavState::Episode> ep;
+  if (s.episode_ && s.episode_.use_count() == 1)
+    ep = std::const_pointer_cast<UavState::Episode>(s.episode_);
+  else
+    ep = std::make_shared<UavState::Episode>();
+  s.episode_.reset();
+  ep->layout = layout;
+  ep->num_devices = I;
+  ep->ee_ref_bit_per_j = ee_ref_bit_per_j(I);
+  ep->subchannel_bandwidth_hz = I > 0 ? config_.uplink.bandwidth_hz / I : 0.0;
+  ep->bits_per_log2_unit = ep->subchannel_bandwidth_hz * config_.scenario.slot_s;
+  ep->device_point.resize(I);
+  ep->point_has_devices.assign(P, 0);
+  for (int i = 0; i < I; ++i) {
+    ep->device_point[i] = layout.devices[i].point;
+    if (layout.devices[i].point != kBsPoint) ep->point_has_devices[layout.devices[i].point] = 1;
+  }
+  ep->num_device_points = 0;
+  for (int p = 0; p < P; ++p) ep->num_device_points += ep->point_has_devices[p];
+  // Coverage (horizontal distance <= coverage_radius_m) and eq. (3) received powers.
+  const auto& up = config_.uplink;
+  const double r2 = up.coverage_radius_m * up.coverage_radius_m;
+  const double tx_w = channel::dbm_to_w(up.tx_power_dbm);
+  ep->cov_start.assign(P + 1, 0);
+  ep->cov_devices.clear();
+  ep->in_coverage.assign(static_cast<size_t>(P) * I, 0);
+  ep->gain_w.resize(static_cast<size_t>(P) * U * I);
+  for (int p = 0; p < P; ++p) {
+    const scenario::Point& pt = graph_.points[p];
+    for (int i = 0; i < I; ++i) {
+      const double dx = layout.devices[i].x_m - pt.x_m, dy = layout.devices[i].y_m - pt.y_m;
+      const double ground2 = dx * dx + dy * dy;
+      if (ground2 <= r2) {
+        ep->in_coverage[p * I + i] = 1;
+        ep->cov_devices.push_back(i);
+      }
+      const double ground_m = std::sqrt(ground2);
+      for (int u = 0; u < U; ++u)
+        ep->gain_w[(p * U + u) * I + i] = channel::received_power_w(
+            tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], ground_m, up));
+    }
+    ep->cov_start[p + 1] = static_cast<int>(ep->cov_devices.size());
+  }
+  s.reset_from(std::move(ep));
+}
+
+// ---------------------------------------------------------------------------------------------
+// UavState
+
+UavState::UavState(const UavGame& game) : game_(&game) {
+  const int U = game.num_uavs_, P = game.num_points_;
+  const auto& sc = game.config_.scenario;
+  const int max_devices = std::max(sc.num_devices, sc.num_devices_max);
+  uav_point_.assign(U, 0);
+  uav_speed_class_.assign(U, 0);
+  battery_j_.assign(U, 0.0);
+  owner_.assign(P, -1);
+  visitors_.assign(P, 0);
+  buffer_bits_.reserve(max_devices);
+  carried_bits_.assign(U, 0.0);
+  carried_stamp_.assign(static_cast<size_t>(U) * P, -1);
+  delivered_stamp_.assign(P, 0);
+  served_capacity_ = max_devices;
+  served_scratch_.assign(static_cast<size_t>(U) * max_devices, 0);
+  served_count_.assign(U, 0);
+  record_.uav_points.assign(U, 0);
+  record_.uav_propulsion_energy_j.assign(U, 0.0);
+  record_.uav_backhaul_energy_j.assign(U, 0.0);
+  record_.uav_uplink_bits.assign(U, 0.0);
+  record_.uav_delivered_bits.assign(U, 0.0);
+  record_.point_normalised_aoi.assign(P, 0.0);
+}
+
+UavState::~UavState() = default;
+
+const scenario::EpisodeLayout& UavState::layout() const { return episode_->layout; }
+
+void UavState::reset_from(std::shared_ptr<const Episode> episode) {
+  const UavGame& g = *game_;
+  const int U = g.num_uavs_, P = g.num_points_;
+  episode_ = std::move(episode);
+  const Episode& ep = *episode_;
+  t_ = 0;
+  terminal_ = false;
+  std::fill(owner_.begin(), owner_.end(), -1);
+  std::fill(visitors_.begin(), visitors_.end(), 0u);
+  for (int u = 0; u < U; ++u) {
+    uav_point_[u] = ep.layout.uav_start_points[u];
+    uav_speed_class_[u] = 0;  // the episode starts loitering
+    battery_j_[u] = g.config_.propulsion.battery_j;
+    visitors_[uav_point_[u]] |= 1u << u;
+    if (owner_[uav_point_[u]] < 0) owner_[uav_point_[u]] = u;
+  }
+  if (ep.num_devices > served_capacity_) {  // only for explicit layouts above the config's count
+    served_capacity_ = ep.num_devices;
+    served_scratch_.assign(static_cast<size_t>(U) * served_capacity_, 0);
+  }
+  buffer_bits_.assign(ep.num_devices, 0.0);  // buffers start empty
+  std::fill(carried_bits_.begin(), carried_bits_.end(), 0.0);
+  std::fill(carried_stamp_.begin(), carried_stamp_.end(), -1);
+  std::fill(delivered_stamp_.begin(), delivered_stamp_.end(), 0);  // AoI = 0 at t = 0
+  StepRecord& r = record_;
+  r.slot = 0;
+  r.trajectory_violated = r.coverage_violated = r.energy_violated = r.aoi_violated = false;
+  r.battery_emptied = r.final_slot = false;
+  r.uncovered_points = uncovered_points();
+  r.served_devices = r.successful_uplinks = 0;
+  r.uplink_bits = r.delivered_bits = r.propulsion_energy_j = r.backhaul_energy_j = 0.0;
+  r.energy_j = r.ee_bit_per_j = r.normalised_ee = r.mean_normalised_aoi = r.reward = 0.0;
+  std::copy(uav_point_.begin(), uav_point_.end(), r.uav_points.begin());
+  std::fill(r.uav_propulsion_energy_j.begin(), r.uav_propulsion_energy_j.end(), 0.0);
+  std::fill(r.uav_backhaul_energy_j.begin(), r.uav_backhaul_energy_j.end(), 0.0);
+  std::fill(r.uav_uplink_bits.begin(), r.uav_uplink_bits.end(), 0.0);
+  std::fill(r.uav_delivered_bits.begin(), r.uav_delivered_bits.end(), 0.0);
+  std::fill(r.point_normalised_aoi.begin(), r.point_normalised_aoi.end(), 0.0);
+  (void)P;
+  sum_reward_ = sum_aoi_ = sum_ee_ = sum_nee_ = 0.0;
+  sum_uplink_bits_ = sum_delivered_bits_ = sum_energy_j_ = sum_successful_uplinks_ = 0.0;
+  n_trajectory_ = n_energy_ = n_aoi_ = 0;
+}
+
+double UavState::uav_speed_mps(int u) const { return game_->speed_class_mps_[uav_speed_class_[u]]; }
+
+int UavState::num_moves(int u) const {
+  return uav_alive(u) ? game_->graph_.degree(uav_point_[u]) + 1 : 1;
+}
+
+int UavState::uncovered_points() const {
+  int n = 0;
+  for (int owner : owner_) n += owner < 0;
+  return n;
+}
+
+void UavState::legal_actions_mask(std::span<std::uint8_t> mask) const {
+  const UavGame& g = *game_;
+  if (static_cast<int>(mask.size()) != g.num_actions_)
+    throw std::invalid_argument("legal_actions_mask: span size != num_distinct_actions");
+  if (terminal_) {
+    std::fill(mask.begin(), mask.end(), 0);
+    return;
+  }
+  const int U = g.num_uavs_;
+  int limit[32];
+  for (int u = 0; u < U; ++u) limit[u] = num_moves(u);
+  const int* digit = g.action_digit_.data();
+  for (int a = 0; a < g.num_actions_; ++a, digit += U) {
+    bool ok = true;
+    for (int u = 0; u < U; ++u) ok &= digit[u] < limit[u];
+    mask[a] = ok;
+  }
+}
+
+bool UavState::is_legal(int joint_action) const {
+  const UavGame& g = *game_;
+  if (terminal_ || joint_action < 0 || joint_action >= g.num_actions_) return false;
+  const int* digit = &g.action_digit_[joint_action * g.num_uavs_];
+  for (int u = 0; u < g.num_uavs_; ++u)
+    if (digit[u] >= num_moves(u)) return false;
+  return true;
+}
+
+bool UavState::would_violate_trajectory(int joint_action) const {
+  if (!is_legal(joint_action)) throw std::invalid_argument("would_violate_trajectory: illegal");
+  const UavGame& g = *game_;
+  const int U = g.num_uavs_;
+  const int* digit = &g.action_digit_[joint_action * U];
+  int to[32];
+  for (int u = 0; u < U; ++u) {
+    to[u] = g.move_target_[uav_point_[u] * g.moves_per_uav_ + digit[u]];
+    if (!uav_alive(u)) continue;
+    if (digit[u] != 0 && to[u] != kBsPoint && (visitors_[to[u]] & ~(1u << u)) != 0) return true;
+    for (int v = 0; v < u; ++v)
+      if (uav_alive(v) && to[v] == to[u] && to[u] != kBsPoint) return true;
+  }
+  return false;
+}
+
+double UavState::normalised_aoi(int p) const {
+  if (!episode_->point_has_devices[p]) return 0.0;
+  // eq. (13): t minus the stamp of the freshest delivered packet, normalised and capped.
+  return std::min(1.0, (t_ - delivered_stamp_[p]) / game_->config_.mdp.aoi_ref_slots);
+}
+
+double UavState::mean_normalised_aoi() const {
+  const Episode& ep = *episode_;
+  if (ep.num_device_points == 0) return 0.0;
+  double sum = 0.0;
+  for (int p = 0; p < game_->num_points_; ++p) sum += normalised_aoi(p);
+  return sum / ep.num_device_points;
+}
+
+double UavState::apply_action(int joint_action) {
+  if (!is_legal(joint_action))
+    throw std::invalid_argument(terminal_ ? "apply_action: terminal state"
+                                          : "apply_action: illegal joint action " +
+                                                std::to_string(joint_action));
+  const UavGame& g = *game_;
+  const Episode& ep = *episode_;
+  const Config& cfg = g.config_;
+  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  const int M = g.moves_per_uav_;
+  const int num_classes = static_cast<int>(g.speed_class_mps_.size());
+  const int* digit = &g.action_digit_[joint_action * U];
+  StepRecord& r = record_;
+  ++t_;
+  const int t = t_;
+  r.slot = t;
+
+  // 1. Flight to the new points, eqs. (9)-(11). UAVs with an empty battery do nothing.
+  unsigned active = 0;  // bit u: UAV u had charge at the start of the slot
+  bool trajectory = false;
+  double prop_total_j = 0.0;
+  for (int u = 0; u < U; ++u) {
+    r.uav_propulsion_energy_j[u] = r.uav_backhaul_energy_j[u] = 0.0;
+    r.uav_uplink_bits[u] = r.uav_delivered_bits[u] = 0.0;
+    if (battery_j_[u] <= 0.0) continue;
+    active |= 1u << u;
+    const int from = uav_point_[u];
+    const int to = g.move_target_[from * M + digit[u]];
+    const int cls = g.move_speed_id_[from * M + digit[u]];
+    const double e_j = g.flight_energy_j_[uav_speed_class_[u] * num_classes + cls];
+    r.uav_propulsion_energy_j[u] = e_j;
+    prop_total_j += e_j;
+    uav_speed_class_[u] = cls;
+    uav_point_[u] = to;
+    // (15), second part: entering a point another UAV visited earlier (b excepted).
+    if (digit[u] != 0 && to != kBsPoint && (visitors_[to] & ~(1u << u)) != 0) trajectory = true;
+  }
+  // (15), first part: two active UAVs at one point other than b.
+  for (int u = 0; u < U; ++u) {
+    if (!(active >> u & 1u)) continue;
+    for (int v = 0; v < u; ++v)
+      if ((active >> v & 1u) && uav_point_[v] == uav_point_[u] && uav_point_[u] != kBsPoint)
+        trajectory = true;
+  }
+  for (int u = 0; u < U; ++u) {
+    if (!(active >> u & 1u)) continue;
+    const int p = uav_point_[u];
+    visitors_[p] |= 1u << u;
+    if (owner_[p] < 0) owner_[p] = u;  // simultaneous arrivals: the lowest index owns it
+  }
+
+  // 2. Data generation into the finite device buffers.
+  const double gen_bits = cfg.data.device_rate_bps * cfg.scenario.slot_s;
+  const double cap_bits = cfg.data.device_buffer_bits;
+  double* buf = buffer_bits_.data();
+  for (int i = 0; i < I; ++i) buf[i] = std::min(buf[i] + gen_bits, cap_bits);
+
+  // 3. Uplink at the new positions, eqs. (1)-(5). Association: among the active UAVs within
+  // coverage, the one with the highest received power (= the interference-free SINR).
+  const double* gain = ep.gain_w.data();
+  const std::uint8_t* in_cov = ep.in_coverage.data();
+  int* served = served_scratch_.data();
+  const int stride = served_capacity_;
+  for (int u = 0; u < U; ++u) {
+    served_count_[u] = 0;
+    if (!(active >> u & 1u)) continue;
+    const int p = uav_point_[u];
+    const double* gu = gain + static_cast<size_t>(p * U + u) * I;
+    int count = 0;
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
+      const int i = ep.cov_devices[c];
+      const double s = gu[i];
+      bool best = true;
+      for (int v = 0; v < U && best; ++v) {
+        if (v == u || !(active >> v & 1u)) continue;
+        const int pv = uav_point_[v];
+        if (!in_cov[pv * I + i]) continue;
+        const double sv = gain[static_cast<size_t>(pv * U + v) * I + i];
+        if (sv > s || (sv == s && v < u)) best = false;
+      }
+      if (best) served[u * stride + count++] = i;
+    }
+    served_count_[u] = count;
+  }
+  const double noise_w = channel::dbm_to_w(cfg.uplink.noise_dbm);
+  const double threshold = channel::db_to_ratio(cfg.uplink.sinr_threshold_db);
+  double uplink_total = 0.0;
+  int served_total = 0, successful = 0;
+  for (int u = 0; u < U; ++u) {
+    const int n_u = served_count_[u];
+    if (n_u == 0) continue;
+    const int p = uav_point_[u];
+    const double* gu = gain + static_cast<size_t>(p * U + u) * I;
+    double bits_u = 0.0;
+    for (int k = 0; k < n_u; ++k) {
+      const int i = served[u * stride + k];
+      // eq. (4): interference from the devices on subchannel k at the other UAVs.
+      double interference_w = 0.0;
+      for (int v = 0; v < U; ++v)
+        if (v != u && k < served_count_[v]) interference_w += gu[served[v * stride + k]];
+      const double sinr = gu[i] / (interference_w + noise_w);
+      if (!(sinr > threshold)) continue;  // eq. (5): no rate below gamma_th
+      double bits = buf[i];
+      // min(rate * slot_s, buffer); log2 only when the cheap lower bound does not settle it.
+      if (!(sinr >= 1.0 && ep.bits_per_log2_unit * log2_1p_lower_bound(sinr) >= bits)) {
+        const double rate_bps =
+            channel::uplink_rate_bps(sinr, ep.subchannel_bandwidth_hz, threshold);
+        bits = std::min(bits, rate_bps * cfg.scenario.slot_s);
+      }
+      if (!(bits > 0.0)) continue;
+      buf[i] -= bits;
+      bits_u += bits;
+      ++successful;
+      // Generate-at-will: a packet from the device's point, stamped with this slot.
+      carried_stamp_[u * P + ep.device_point[i]] = t;
+    }
+    served_total += n_u;
+    r.uav_uplink_bits[u] = bits_u;
+    carried_bits_[u] += bits_u;
+    uplink_total += bits_u;
+  }
+
+  // 4. Backhaul, eqs. (6)-(8): a UAV within range of b delivers what it carries.
+  const double bh_tx_w = channel::dbm_to_w(cfg.backhaul.tx_power_dbm);
+  double delivered_total = 0.0, backhaul_total_j = 0.0;
+  for (int u = 0; u < U; ++u) {
+    if (!(active >> u & 1u) || !(carried_bits_[u] > 0.0)) continue;
+    const double capacity_bps = g.backhaul_capacity_bps_[uav_point_[u] * U + u];
+    if (!(capacity_bps > 0.0)) continue;
+    const double bits = std::min(carried_bits_[u], capacity_bps * cfg.scenario.slot_s);
+    const double e_j = channel::backhaul_energy_j(bh_tx_w, bits, capacity_bps, cfg.scenario.slot_s);
+    carried_bits_[u] -= bits;
+    if (carried_bits_[u] < 1e-9 * bits) carried_bits_[u] = 0.0;
+    r.uav_delivered_bits[u] = bits;
+    r.uav_backhaul_energy_j[u] = e_j;
+    delivered_total += bits;
+    backhaul_total_j += e_j;
+    // The freshest packets go first: every held stamp reaches b.
+    int* stamps = &carried_stamp_[u * P];
+    for (int q = 0; q < P; ++q) {
+      if (stamps[q] > delivered_stamp_[q]) delivered_stamp_[q] = stamps[q];
+      stamps[q] = -1;
+    }
+  }
+
+  // Batteries: propulsion + backhaul energy of the slot.
+  bool emptied = false;
+  bool any_alive = false;
+  for (int u = 0; u < U; ++u) {
+    if (!(active >> u & 1u)) continue;
+    battery_j_[u] -= r.uav_propulsion_energy_j[u] + r.uav_backhaul_energy_j[u];
+    if (battery_j_[u] <= 0.0) {
+      battery_j_[u] = 0.0;
+      emptied = true;
+    } else {
+      any_alive = true;
+    }
+  }
+
+  // 5. AoI at b, eqs. (13)-(14), over points with devices (b excluded).
+  double aoi_sum = 0.0;
+  const double inv_ref = 1.0 / cfg.mdp.aoi_ref_slots;
+  for (int p = 0; p < P; ++p) {
+    double a = 0.0;
+    if (ep.point_has_devices[p]) a = std::min(1.0, (t - delivered_stamp_[p]) * inv_ref);
+    r.point_normalised_aoi[p] = a;
+    aoi_sum += a;
+  }
+  const double mean_aoi = ep.num_device_points > 0 ? aoi_sum / ep.num_device_points : 0.0;
+
+  // eq. (12): (uplink + delivered bits) / (propulsion + backhaul energy) of the slot.
+  const double energy_j = prop_total_j + backhaul_total_j;
+  const double ee = energy_j > 0.0 ? (uplink_total + delivered_total) / energy_j : 0.0;
+  const double nee = std::min(1.0, ee / ep.ee_ref_bit_per_j);
+  const bool energy_violated = nee < cfg.mdp.ee_threshold || emptied;  // (17)
+  const bool aoi_violated = mean_aoi > cfg.mdp.aoi_threshold;          // (18)
+  const double alpha1 = cfg.mdp.alpha1;
+  // eq. (19).
+  double reward = (trajectory || energy_violated) ? -alpha1 : aoi_violated ? 0.0 : alpha1 * nee;
+  terminal_ = t >= cfg.scenario.horizon_slots || !any_alive;
+  const int uncovered = uncovered_points();
+  if (terminal_) reward -= alpha1 * cfg.mdp.coverage_penalty_per_point * uncovered;  // (16)
+
+  r.trajectory_violated = trajectory;
+  r.coverage_violated = terminal_ && uncovered > 0;
+  r.energy_violated = energy_violated;
+  r.aoi_violated = aoi_violated;
+  r.battery_emptied = emptied;
+  r.final_slot = terminal_;
+  r.uncovered_points = uncovered;
+  r.served_devices = served_total;
+  r.successful_uplinks = successful;
+  r.uplink_bits = uplink_total;
+  r.delivered_bits = delivered_total;
+  r.propulsion_energy_j = prop_total_j;
+  r.backhaul_energy_j = backhaul_total_j;
+  r.energy_j = energy_j;
+  r.ee_bit_per_j = ee;
+  r.normalised_ee = nee;
+  r.mean_normalised_aoi = mean_aoi;
+  r.reward = reward;
+  std::copy(uav_point_.begin(), uav_point_.end(), r.uav_points.begin());
+
+  sum_reward_ += reward;
+  sum_aoi_ += mean_aoi;
+  sum_ee_ += ee;
+  sum_nee_ += nee;
+  sum_uplink_bits_ += uplink_total;
+  sum_delivered_bits_ += delivered_total;
+  sum_energy_j_ += energy_j;
+  sum_successful_uplinks_ += successful;
+  n_trajectory_ += trajectory;
+  n_energy_ += energy_violated;
+  n_aoi_ += aoi_violated;
+  return reward;
+}
+
+void UavState::observation(std::span<float> out) const {
+  const UavGame& g = *game_;
+  if (static_cast<int>(out.size()) != g.observation_size_)
+    throw std::invalid_argument("observation: span size != observation_size()");
+  const auto& sc = g.config_.scenario;
+  const int U = g.num_uavs_, P = g.num_points_;
+  const double inv_area = 1.0 / g.graph_.area_m;
+  const double h_max = std::max(sc.uav_altitude_max_m, *std::max_element(
+      g.graph_.uav_altitudes_m.begin(), g.graph_.uav_altitudes_m.end()));
+  auto clamp01 = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
+  int k = 0;
+  for (int u = 0; u < U; ++u) {
+    const scenario::Point& pt = g.graph_.points[uav_point_[u]];
+    out[k++] = clamp01(pt.x_m * inv_area);
+    out[k++] = clamp01(pt.y_m * inv_area);
+    out[k++] = clamp01(g.graph_.uav_altitudes_m[u] / h_max);
+  }
+  out[k++] = clamp01(g.graph_.points[kBsPoint].x_m * inv_area);
+  out[k++] = clamp01(g.graph_.points[kBsPoint].y_m * inv_area);
+  out[k++] = clamp01(t_ > 0 ? sum_nee_ / t_ : 0.0);  // running normalised EE
+  out[k++] = clamp01(t_ > 0 ? sum_aoi_ / t_ : 0.0);  // running eq. (14), normalised
+  if (g.rich_observation_) {
+    for (int p = 0; p < P; ++p) out[k++] = clamp01(normalised_aoi(p));
+    for (int p = 0; p < P; ++p) out[k++] = owner_[p] < 0 ? 0.0f : clamp01((owner_[p] + 1.0) / U);
+    for (int u = 0; u < U; ++u) out[k++] = clamp01(battery_j_[u] / g.config_.propulsion.battery_j);
+    const int n_dev_points = episode_->num_device_points;
+    for (int u = 0; u < U; ++u) {
+      int held = 0;
+      for (int p = 0; p < P; ++p) held += carried_stamp_[u * P + p] >= 0;
+      out[k++] = n_dev_points > 0 ? clamp01(static_cast<double>(held) / n_dev_points) : 0.0f;
+    }
+    out[k++] = clamp01(static_cast<double>(t_) / sc.horizon_slots);
+  }
+}
+
+std::unique_ptr<State> UavState::clone() const { return std::make_unique<UavState>(*this); }
+
+void UavState::copy_from(const State& other) {
+  const auto* o = dynamic_cast<const UavState*>(&other);
+  if (o == nullptr || o->game_ != game_)
+    throw std::invalid_argument("UavState::copy_from: state of another game");
+  if (o == this) return;
+  episode_ = o->episode_;
+  t_ = o->t_;
+  terminal_ = o->terminal_;
+  std::copy(o->uav_point_.begin(), o->uav_point_.end(), uav_point_.begin());
+  std::copy(o->uav_speed_class_.begin(), o->uav_speed_class_.end(), uav_speed_class_.begin());
+  std::copy(o->battery_j_.begin(), o->battery_j_.end(), battery_j_.begin());
+  std::copy(o->owner_.begin(), o->owner_.end(), owner_.begin());
+  std::copy(o->visitors_.begin(), o->visitors_.end(), visitors_.begin());
+  buffer_bits_.assign(o->buffer_bits_.begin(), o->buffer_bits_.end());
+  std::copy(o->carried_bits_.begin(), o->carried_bits_.end(), carried_bits_.begin());
+  std::copy(o->carried_stamp_.begin(), o->carried_stamp_.end(), carried_stamp_.begin());
+  std::copy(o->delivered_stamp_.begin(), o->delivered_stamp_.end(), delivered_stamp_.begin());
+  if (served_capacity_ < o->served_capacity_) {
+    served_capacity_ = o->served_capacity_;
+    served_scratch_.resize(o->served_scratch_.size());
+  }
+  record_ = o->record_;
+  sum_reward_ = o->sum_reward_;
+  sum_aoi_ = o->sum_aoi_;
+  sum_ee_ = o->sum_ee_;
+  sum_nee_ = o->sum_nee_;
+  sum_uplink_bits_ = o->sum_uplink_bits_;
+  sum_delivered_bits_ = o->sum_delivered_bits_;
+  sum_energy_j_ = o->sum_energy_j_;
+  sum_successful_uplinks_ = o->sum_successful_uplinks_;
+  n_trajectory_ = o->n_trajectory_;
+  n_energy_ = o->n_energy_;
+  n_aoi_ = o->n_aoi_;
+}
+
+EpisodeMetrics UavState::metrics() const {
+  EpisodeMetrics m;
+  const auto& cfg = game_->config_;
+  const double slots = t_;
+  m.slots = slots;
+  m.cumulative_reward = sum_reward_;
+  m.uncovered_points = uncovered_points();
+  m.delivered_bits = sum_delivered_bits_;
+  m.energy_j = sum_energy_j_;
+  if (t_ == 0) return m;
+  m.mean_normalised_aoi = sum_aoi_ / slots;
+  m.mean_energy_efficiency_bit_per_j = sum_ee_ / slots;
+  m.mean_normalised_ee = sum_nee_ / slots;
+  m.bandwidth_efficiency_bps_per_hz = (sum_uplink_bits_ + sum_delivered_bits_) /
+                                      (slots * cfg.scenario.slot_s) /
+                                      (cfg.uplink.bandwidth_hz + cfg.backhaul.bandwidth_hz);
+  const double offered = static_cast<double>(game_->num_uavs_) * episode_->num_devices * slots;
+  m.uav_resource_utilisation = offered > 0.0 ? sum_successful_uplinks_ / offered : 0.0;
+  m.trajectory_violation_fraction = n_trajectory_ / slots;
+  m.energy_violation_fraction = n_energy_ / slots;
+  m.aoi_violation_fraction = n_aoi_ / slots;
+  return m;
+}
+
+}  // namespace uavnav::env

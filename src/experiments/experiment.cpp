@@ -1,0 +1,284 @@
+#include "uavnav/experiments/experiment.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <toml++/toml.h>
+
+#include "uavnav/core/config_io.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/core/random.hpp"
+
+namespace uavnav::experiments {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw ConfigError("experiment file '" + path + "': " + what);
+}
+
+std::string get_string(const toml::table& t, const std::string& key, const std::string& path,
+                       const std::string& fallback, bool required) {
+  const auto node = t[key];
+  if (!node) {
+    if (required) fail(path, "missing key '" + key + "'");
+    return fallback;
+  }
+  if (!node.is_string()) fail(path, "key '" + key + "' must be a string");
+  return std::string(*node.value<std::string>());
+}
+
+double as_number(const toml::node& node, const std::string& path, const std::string& key) {
+  if (node.is_integer()) return static_cast<double>(*node.value<std::int64_t>());
+  if (node.is_floating_point()) {
+    const double v = *node.value<double>();
+    if (!std::isfinite(v)) fail(path, "key '" + key + "' must be finite");
+    return v;
+  }
+  fail(path, "key '" + key + "' must be a number");
+}
+
+std::vector<double> get_numbers(const toml::table& t, const std::string& key,
+                                const std::string& path) {
+  const auto* arr = t[key].as_array();
+  if (arr == nullptr) fail(path, "key '" + key + "' must be an array of numbers");
+  std::vector<double> out;
+  for (const auto& el : *arr) out.push_back(as_number(el, path, key));
+  return out;
+}
+
+std::vector<std::string> get_strings(const toml::table& t, const std::string& key,
+                                     const std::string& path, bool required) {
+  const auto node = t[key];
+  if (!node) {
+    if (required) fail(path, "missing key '" + key + "'");
+    return {};
+  }
+  const auto* arr = node.as_array();
+  if (arr == nullptr) fail(path, "key '" + key + "' must be an array of strings");
+  std::vector<std::string> out;
+  for (const auto& el : *arr) {
+    if (!el.is_string()) fail(path, "key '" + key + "' must be an array of strings");
+    out.emplace_back(*el.value<std::string>());
+  }
+  return out;
+}
+
+int get_positive_int(const toml::table& t, const std::string& key, const std::string& path,
+                     int fallback) {
+  const auto node = t[key];
+  if (!node) return fallback;
+  if (!node.is_integer()) fail(path, "key '" + key + "' must be an integer");
+  const auto v = *node.value<std::int64_t>();
+  if (v < 1 || v > 1000000) {
+    fail(path, "key '" + key + "' = " + std::to_string(v) + " must be in 1..1000000");
+  }
+  return static_cast<int>(v);
+}
+
+Budget read_budget(const toml::table& t, const std::string& path, const Budget& fallback) {
+  Budget b;
+  b.seeds = get_positive_int(t, "seeds", path, fallback.seeds);
+  b.train_episodes = get_positive_int(t, "train_episodes", path, fallback.train_episodes);
+  b.test_episodes = get_positive_int(t, "test_episodes", path, fallback.test_episodes);
+  return b;
+}
+
+std::string value_to_override_text(const toml::node& node, const std::string& path,
+                                   const std::string& key) {
+  if (node.is_string()) return "\"" + std::string(*node.value<std::string>()) + "\"";
+  if (node.is_boolean()) return *node.value<bool>() ? "true" : "false";
+  return format_axis_value(as_number(node, path, key));
+}
+
+std::uint64_t fnv1a64(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+std::string hex16(std::uint64_t v) {
+  static const char* kDigits = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 15; i >= 0; --i, v >>= 4) s[i] = kDigits[v & 0xF];
+  return s;
+}
+
+bool is_learning_algorithm(const std::string& algorithm) {
+  return algorithm == "dqn-replay" || algorithm == "dqn";
+}
+
+}  // namespace
+
+std::string format_axis_value(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+ExperimentSpec load_experiment(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    fail(path, std::string(e.description()) + " at line " +
+                   std::to_string(e.source().begin.line));
+  }
+  const auto* exp = root["experiment"].as_table();
+  if (exp == nullptr) fail(path, "missing table [experiment]");
+  ExperimentSpec spec;
+  spec.source_path = path;
+  spec.name = get_string(*exp, "name", path, "", true);
+  spec.kind = get_string(*exp, "kind", path, "figure", false);
+  if (spec.kind != "table" && spec.kind != "figure") {
+    fail(path, "kind = '" + spec.kind + "' must be 'table' or 'figure'");
+  }
+  spec.title = get_string(*exp, "title", path, spec.name, false);
+  spec.axis = get_string(*exp, "axis", path, "", true);
+  spec.axis_label = get_string(*exp, "axis_label", path, spec.axis, false);
+  spec.values = get_numbers(*exp, "values", path);
+  if (spec.values.empty()) fail(path, "values must not be empty");
+  spec.algorithms = get_strings(*exp, "algorithms", path, true);
+  if (spec.algorithms.empty()) fail(path, "algorithms must not be empty");
+  static const std::set<std::string> kAlgorithms = {"dqn-replay", "dqn", "greedy", "random",
+                                                    "random-safe", "stay", "patrol"};
+  for (const auto& a : spec.algorithms) {
+    if (!kAlgorithms.count(a)) {
+      fail(path, "algorithm '" + a +
+                     "' is not one of dqn-replay, dqn, greedy, random, random-safe, stay, patrol");
+    }
+  }
+  spec.metrics = get_strings(*exp, "metrics", path, true);
+  spec.figures = get_strings(*exp, "figures", path, false);
+  spec.metric_labels = get_strings(*exp, "metric_labels", path, false);
+  if (spec.kind == "figure" && spec.figures.size() != spec.metrics.size()) {
+    fail(path, "a figure experiment needs one name in 'figures' per metric");
+  }
+  if (!spec.metric_labels.empty() && spec.metric_labels.size() != spec.metrics.size()) {
+    fail(path, "'metric_labels' needs one label per metric");
+  }
+  spec.normalise_by_last = (*exp)["normalise_by_last"].value_or(false);
+  spec.budget = read_budget(*exp, path, Budget{});
+  if (const auto* q = root["quick"].as_table()) {
+    spec.quick = read_budget(*q, path, Budget{2, 40, 10});
+  } else {
+    spec.quick = Budget{2, 40, 10};
+  }
+  if (const auto* ov = root["overrides"].as_table()) {
+    for (const auto& [k, v] : *ov) {
+      const std::string key(k.str());
+      spec.overrides.push_back(key + "=" + value_to_override_text(v, path, key));
+    }
+  }
+  if (const auto* paper = root["paper"].as_table()) {
+    for (const auto& [metric, algos] : *paper) {
+      const auto* t = algos.as_table();
+      if (t == nullptr) fail(path, "[paper." + std::string(metric.str()) + "] must be a table");
+      for (const auto& [algo, values] : *t) {
+        const std::string key = std::string(metric.str()) + "." + std::string(algo.str());
+        toml::table wrapper;
+        wrapper.insert("v", values);
+        auto numbers = get_numbers(wrapper, "v", path);
+        if (numbers.size() != spec.values.size()) {
+          fail(path, "paper." + key + " needs one value per axis value");
+        }
+        spec.paper_values[std::string(metric.str())][std::string(algo.str())] = numbers;
+      }
+    }
+  }
+  if (const auto* gaps = root["paper_gaps"].as_table()) {
+    for (const auto& [metric, entries] : *gaps) {
+      const auto* t = entries.as_table();
+      if (t == nullptr) fail(path, "[paper_gaps." + std::string(metric.str()) + "] must be a table");
+      for (const auto& [k, v] : *t) {
+        spec.paper_gaps[std::string(metric.str())][std::string(k.str())] =
+            as_number(v, path, std::string(k.str()));
+      }
+    }
+  }
+  // Fail early on a bad axis or override: build every point's config once.
+  for (double v : spec.values) {
+    try {
+      (void)point_config(spec, v, {});
+    } catch (const ConfigError& e) {
+      fail(path, std::string("at ") + spec.axis + " = " + format_axis_value(v) + ": " + e.what());
+    }
+  }
+  return spec;
+}
+
+std::vector<ExperimentSpec> load_experiments(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw ConfigError("experiments directory '" + dir + "' not found");
+  std::vector<std::string> paths;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".toml") paths.push_back(entry.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  std::vector<ExperimentSpec> out;
+  for (const auto& p : paths) out.push_back(load_experiment(p));
+  return out;
+}
+
+Config point_config(const ExperimentSpec& spec, double axis_value,
+                    const std::vector<std::string>& extra_overrides) {
+  std::vector<std::string> overrides = spec.overrides;
+  overrides.insert(overrides.end(), extra_overrides.begin(), extra_overrides.end());
+  overrides.push_back(spec.axis + "=" + format_axis_value(axis_value));
+  return make_config("", overrides);
+}
+
+std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
+                                     std::uint64_t base_seed, int seeds_override,
+                                     const std::vector<std::string>& extra_overrides) {
+  const Budget& budget = quick ? spec.quick : spec.budget;
+  const int seeds = seeds_override > 0 ? seeds_override : budget.seeds;
+  std::vector<JobSpec> jobs;
+  for (double value : spec.values) {
+    const Config config = point_config(spec, value, extra_overrides);
+    const std::string config_text = config_to_toml(config);
+    for (const auto& algorithm : spec.algorithms) {
+      for (int s = 0; s < seeds; ++s) {
+        JobSpec job;
+        job.algorithm = algorithm;
+        job.config = config;
+        job.seed_index = s;
+        job.seed = derive_seed(base_seed, Stream::kGraph, static_cast<std::uint64_t>(s));
+        job.train_episodes = is_learning_algorithm(algorithm) ? budget.train_episodes : 0;
+        job.test_episodes = budget.test_episodes;
+        // Maps: test episode 0 of seed 0 at the paper's largest scenario.
+        job.record_trajectory = s == 0 && config.scenario.num_points == 14;
+        const std::string identity =
+            config_text + "\nalgorithm=" + algorithm + "\nseed=" + std::to_string(job.seed) +
+            "\ntrain=" + std::to_string(job.train_episodes) +
+            "\ntest=" + std::to_string(job.test_episodes) +
+            "\ntrajectory=" + (job.record_trajectory ? "1" : "0");
+        job.key = algorithm + "-" + hex16(fnv1a64(identity));
+        job.description = spec.name + " " + spec.axis + "=" + format_axis_value(value) + " " +
+                          algorithm + " seed#" + std::to_string(s);
+        jobs.push_back(std::move(job));
+      }
+    }
+  }
+  return jobs;
+}
+
+std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
+                                 std::uint64_t base_seed, int seeds_override,
+                                 const std::vector<std::string>& extra_overrides) {
+  std::vector<JobSpec> jobs;
+  std::set<std::string> seen;
+  for (const auto& spec : experiments) {
+    for (auto& job : experiment_jobs(spec, quick, base_seed, seeds_override, extra_overrides)) {
+      if (seen.insert(job.key).second) jobs.push_back(std::move(job));
+    }
+  }
+  return jobs;
+}
+
+}  // namespace uavnav::experiments

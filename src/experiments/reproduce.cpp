@@ -1,0 +1,428 @@
+#include "uavnav/experiments/reproduce.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/error.hpp"
+
+namespace uavnav::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool lower_is_better(const std::string& metric) {
+  return metric == "mean_aoi" || metric.find("violations") != std::string::npos ||
+         metric == "uncovered_points" || metric == "energy_j";
+}
+
+std::string fmt(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "n/a";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+// Shortest text that reads back to the same double (CSV values are exact).
+std::string exact(double v) { return format_axis_value(v); }
+
+double metric_of(const nlohmann::json& result, const std::string& metric) {
+  const auto& m = result.at("metrics");
+  if (!m.contains(metric)) throw InputError("job result has no metric '" + metric + "'");
+  return m.at(metric).get<double>();
+}
+
+std::vector<const JobSpec*> select_jobs(const std::vector<JobSpec>& jobs,
+                                        const ExperimentSpec& spec, std::size_t value_index,
+                                        const std::string& algorithm) {
+  // experiment_jobs order: value-major, then algorithm, then seed.
+  std::vector<const JobSpec*> out;
+  const std::size_t per_value = jobs.size() / spec.values.size();
+  for (std::size_t k = value_index * per_value; k < (value_index + 1) * per_value; ++k) {
+    if (jobs[k].algorithm == algorithm) out.push_back(&jobs[k]);
+  }
+  return out;
+}
+
+// Paired relative gap (percent) of dqn-replay over `baseline`, per seed, then mean and CI.
+MeanCi paired_gap(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                  const std::map<std::string, nlohmann::json>& results, std::size_t value_index,
+                  const std::string& metric, const std::string& baseline) {
+  const auto ours = select_jobs(jobs, spec, value_index, "dqn-replay");
+  const auto theirs = select_jobs(jobs, spec, value_index, baseline);
+  std::vector<double> gaps;
+  for (std::size_t s = 0; s < std::min(ours.size(), theirs.size()); ++s) {
+    const double a = metric_of(results.at(ours[s]->key), metric);
+    const double b = metric_of(results.at(theirs[s]->key), metric);
+    if (std::abs(b) < 1e-12) continue;
+    const double gap = lower_is_better(metric) ? (b - a) / std::abs(b) : (a - b) / std::abs(b);
+    gaps.push_back(100.0 * gap);
+  }
+  return mean_ci95(gaps);
+}
+
+std::string verdict(const MeanCi& gap) {
+  if (gap.n == 0) return "not measured";
+  if (gap.n >= 2 && gap.mean - gap.ci95_half_width > 0) return "**supported**";
+  if (gap.mean > 0) return "same direction, not significant";
+  return "**not supported**";
+}
+
+std::string pm(const MeanCi& v) { return fmt(v.mean) + " ± " + fmt(v.ci95_half_width, 2); }
+
+const SeriesPoint* find_point(const std::vector<SeriesPoint>& series, double axis,
+                              const std::string& algorithm, const std::string& metric) {
+  for (const auto& p : series) {
+    if (p.axis_value == axis && p.algorithm == algorithm && p.metric == metric) return &p;
+  }
+  return nullptr;
+}
+
+std::string csv_for(const std::vector<SeriesPoint>& series, const std::string& metric) {
+  std::string out = "axis_value,algorithm,metric,mean,ci95,n\n";
+  for (const auto& p : series) {
+    if (!metric.empty() && p.metric != metric) continue;
+    out += exact(p.axis_value) + "," + p.algorithm + "," + p.metric + "," + exact(p.value.mean) +
+           "," + exact(p.value.ci95_half_width) + "," + std::to_string(p.value.n) + "\n";
+  }
+  return out;
+}
+
+std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                           const std::map<std::string, nlohmann::json>& results,
+                           const std::vector<SeriesPoint>& series) {
+  std::ostringstream md;
+  md << "## " << spec.name << ": " << spec.title << "\n\n";
+  md << "Source: `" << fs::path(spec.source_path).filename().string() << "`; sweep `" << spec.axis
+     << "`; mean ± 95% CI over " << (series.empty() ? 0 : series.front().value.n)
+     << " seeds (each the mean of its test episodes).";
+  if (spec.normalise_by_last) md << " Normalised by the value at the last axis point, as the paper.";
+  md << "\n\n";
+  for (std::size_t m = 0; m < spec.metrics.size(); ++m) {
+    const std::string& metric = spec.metrics[m];
+    const std::string label = spec.metric_labels.empty() ? metric : spec.metric_labels[m];
+    if (spec.kind == "figure") {
+      md << "### " << spec.figures[m] << ": " << label << "\n\n![" << spec.figures[m]
+         << "](figures/" << spec.figures[m] << ".png)\n\n";
+    } else {
+      md << "### " << label << "\n\n";
+    }
+    const auto paper_it = spec.paper_values.find(metric);
+    md << "| " << spec.axis_label << " |";
+    for (const auto& a : spec.algorithms) {
+      md << " " << a << " (ours) |";
+      if (paper_it != spec.paper_values.end() && paper_it->second.count(a)) md << " " << a << " (paper) |";
+    }
+    md << "\n|---|";
+    for (const auto& a : spec.algorithms) {
+      md << "---|";
+      if (paper_it != spec.paper_values.end() && paper_it->second.count(a)) md << "---|";
+    }
+    md << "\n";
+    for (std::size_t v = 0; v < spec.values.size(); ++v) {
+      md << "| " << format_axis_value(spec.values[v]) << " |";
+      for (const auto& a : spec.algorithms) {
+        const SeriesPoint* p = find_point(series, spec.values[v], a, metric);
+        md << " " << (p ? pm(p->value) : "n/a") << " |";
+        if (paper_it != spec.paper_values.end() && paper_it->second.count(a)) {
+          md << " " << fmt(paper_it->second.at(a)[v], 6) << " |";
+        }
+      }
+      md << "\n";
+    }
+    md << "\n";
+    // The paper's claims: relative gaps of dqn-replay over a baseline at given points.
+    const auto gaps_it = spec.paper_gaps.find(metric);
+    if (gaps_it != spec.paper_gaps.end()) {
+      md << "| claim (dqn-replay vs) | paper gap | our gap (paired, ± 95% CI) | verdict |\n"
+            "|---|---|---|---|\n";
+      for (const auto& [where, paper_gap] : gaps_it->second) {
+        const auto at = where.find('@');
+        const std::string baseline = where.substr(0, at);
+        const double axis_value = std::stod(where.substr(at + 1));
+        const auto vit = std::find(spec.values.begin(), spec.values.end(), axis_value);
+        if (vit == spec.values.end() ||
+            std::find(spec.algorithms.begin(), spec.algorithms.end(), baseline) ==
+                spec.algorithms.end()) {
+          continue;
+        }
+        const MeanCi gap = paired_gap(spec, jobs, results,
+                                      static_cast<std::size_t>(vit - spec.values.begin()),
+                                      metric, baseline);
+        md << "| " << baseline << " at " << spec.axis_label << " = " << where.substr(at + 1)
+           << " | " << (lower_is_better(metric) ? "−" : "+") << fmt(paper_gap, 3) << "% "
+           << (lower_is_better(metric) ? "(lower)" : "(higher)") << " | "
+           << (gap.n ? fmt(gap.mean, 3) + "% ± " + fmt(gap.ci95_half_width, 2) + "%" : "n/a")
+           << " | " << verdict(gap) << " |\n";
+      }
+      md << "\n";
+    }
+  }
+  // Table-specific claims of Sec. VI-B.
+  if (spec.name == "table2") {
+    const std::string metric = spec.metrics.front();
+    double best = -1e300, best_axis = 0.0;
+    for (double v : spec.values) {
+      const SeriesPoint* p = find_point(series, v, "dqn-replay", metric);
+      if (p && p->value.mean > best) best = p->value.mean, best_axis = v;
+    }
+    md << "Claim: dqn-replay's EE peaks at gamma = 0.7. Ours peaks at gamma = "
+       << format_axis_value(best_axis) << ": " << (best_axis == 0.7 ? "**supported**" : "**not supported**")
+       << " (differences between neighbouring gammas are within the CIs above unless they do not overlap).\n\n";
+    const auto vit = std::find(spec.values.begin(), spec.values.end(), 0.7);
+    if (vit != spec.values.end()) {
+      const MeanCi gap =
+          paired_gap(spec, jobs, results, static_cast<std::size_t>(vit - spec.values.begin()),
+                     metric, "dqn");
+      std::string paper_gap = "n/a";
+      const auto pv = spec.paper_values.find(metric);
+      if (pv != spec.paper_values.end() && pv->second.count("dqn-replay") && pv->second.count("dqn")) {
+        const std::size_t i = static_cast<std::size_t>(vit - spec.values.begin());
+        const double a = pv->second.at("dqn-replay")[i], b = pv->second.at("dqn")[i];
+        paper_gap = "+" + fmt(100 * (a - b) / b, 3) + "%";
+      }
+      md << "Claim: at gamma = 0.7 dqn-replay is more energy efficient than dqn (paper: "
+         << paper_gap << "). Ours: "
+         << (gap.n ? fmt(gap.mean, 3) + "% ± " + fmt(gap.ci95_half_width, 2) + "%" : "n/a")
+         << ": " << verdict(gap) << ".\n\n";
+    }
+  }
+  if (spec.name == "table3") {
+    const auto& rewards = spec.metrics.front();
+    bool increasing = true;
+    for (std::size_t v = 1; v < spec.values.size(); ++v) {
+      const SeriesPoint* a = find_point(series, spec.values[v - 1], "dqn-replay", rewards);
+      const SeriesPoint* b = find_point(series, spec.values[v], "dqn-replay", rewards);
+      if (!a || !b || b->value.mean < a->value.mean) increasing = false;
+    }
+    md << "Claim: the normalised reward grows as the AoI threshold is relaxed. Ours: "
+       << (increasing ? "**supported** (means increase monotonically)"
+                      : "**not supported** (means do not increase monotonically)")
+       << ".\n\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
+std::string default_experiments_dir() {
+#ifdef UAVNAV_SOURCE_DIR
+  return (fs::path(UAVNAV_SOURCE_DIR) / "configs" / "experiments").string();
+#else
+  return "configs/experiments";
+#endif
+}
+
+std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                                   const std::map<std::string, nlohmann::json>& results_by_key) {
+  std::vector<SeriesPoint> series;
+  for (const auto& metric : spec.metrics) {
+    std::vector<SeriesPoint> rows;
+    for (std::size_t v = 0; v < spec.values.size(); ++v) {
+      for (const auto& algorithm : spec.algorithms) {
+        std::vector<double> values;
+        for (const JobSpec* job : select_jobs(jobs, spec, v, algorithm)) {
+          values.push_back(metric_of(results_by_key.at(job->key), metric));
+        }
+        rows.push_back({spec.values[v], algorithm, metric, mean_ci95(values)});
+      }
+    }
+    if (spec.normalise_by_last) {
+      // Table III: each algorithm's column divided by its value at the last axis point.
+      for (const auto& algorithm : spec.algorithms) {
+        double last = 0.0;
+        for (const auto& r : rows) {
+          if (r.algorithm == algorithm && r.axis_value == spec.values.back()) last = r.value.mean;
+        }
+        for (auto& r : rows) {
+          if (r.algorithm != algorithm) continue;
+          if (std::abs(last) < 1e-300) {
+            r.value.mean = r.value.ci95_half_width = std::nan("");
+          } else {
+            r.value.mean /= last;
+            r.value.ci95_half_width /= std::abs(last);
+          }
+        }
+      }
+    }
+    series.insert(series.end(), rows.begin(), rows.end());
+  }
+  return series;
+}
+
+int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
+  if (options.out_dir.empty()) throw ConfigError("--out is required (the output directory)");
+  const std::string dir =
+      options.experiments_dir.empty() ? default_experiments_dir() : options.experiments_dir;
+  std::vector<ExperimentSpec> specs;
+  if (!options.experiment_files.empty()) {
+    for (const auto& f : options.experiment_files) specs.push_back(load_experiment(f));
+  } else {
+    const auto all = load_experiments(dir);
+    const bool everything = std::find(options.experiments.begin(), options.experiments.end(),
+                                      "all") != options.experiments.end();
+    for (const auto& name : options.experiments) {
+      if (name == "all") continue;
+      bool found = false;
+      for (const auto& s : all) found = found || s.name == name;
+      if (!found) {
+        std::string names;
+        for (const auto& s : all) names += (names.empty() ? "" : ", ") + s.name;
+        throw ConfigError("--experiments: '" + name + "' is not an experiment; allowed: all, " +
+                          names);
+      }
+    }
+    for (const auto& s : all) {
+      if (everything || std::find(options.experiments.begin(), options.experiments.end(),
+                                  s.name) != options.experiments.end()) {
+        specs.push_back(s);
+      }
+    }
+  }
+  if (specs.empty()) throw ConfigError("no experiment selected");
+
+  std::vector<std::vector<JobSpec>> per_experiment;
+  for (const auto& s : specs) {
+    per_experiment.push_back(
+        experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides));
+  }
+  const auto jobs = expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides);
+
+  RunnerOptions runner;
+  runner.threads = options.jobs > 0 ? options.jobs
+                                    : std::max(1u, std::thread::hardware_concurrency());
+  runner.results_dir = (fs::path(options.out_dir) / "jobs").string();
+  runner.progress_bar = options.progress_bar;
+  const MpiContext& mpi = mpi_context();
+  if (mpi.rank == 0) {
+    std::fprintf(stderr, "uavnav reproduce: %zu experiment(s), %zu jobs, %d thread(s)%s%s\n",
+                 specs.size(), jobs.size(), runner.threads,
+                 mpi.active ? (", " + std::to_string(mpi.size) + " MPI ranks").c_str() : "",
+                 options.quick ? ", quick budget" : "");
+  }
+  RunnerReport report;
+  const auto results = run_jobs(jobs, job_fn, runner, &report);
+  if (mpi.rank != 0) return 0;
+
+  std::map<std::string, nlohmann::json> by_key;
+  for (std::size_t i = 0; i < jobs.size(); ++i) by_key[jobs[i].key] = results[i];
+
+  const fs::path out(options.out_dir);
+  // Every run's raw metrics, in canonical job order.
+  nlohmann::json runs = nlohmann::json::array();
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    nlohmann::json r = results[i];
+    r.erase("trajectory");
+    r.erase("training_curve");
+    r["description"] = jobs[i].description;
+    runs.push_back(std::move(r));
+  }
+  write_file_atomic((out / "runs.json").string(), runs.dump(1) + "\n");
+
+  std::ostringstream md;
+  md << "# uavnav reproduction report\n\n"
+     << "Generated by `uavnav reproduce` (" << (options.quick ? "quick budget" : "default budget")
+     << ", seed " << options.seed << "). Every number below was computed by this run; the "
+     << "paper's published values are shown beside ours. Figures are in `figures/`, "
+     << "the data in `csv/`.\n\n";
+  nlohmann::json figure_index = nlohmann::json::array();
+  for (std::size_t e = 0; e < specs.size(); ++e) {
+    const auto& spec = specs[e];
+    const auto series = aggregate(spec, per_experiment[e], by_key);
+    if (spec.kind == "figure") {
+      for (std::size_t m = 0; m < spec.metrics.size(); ++m) {
+        write_file_atomic((out / "csv" / (spec.figures[m] + ".csv")).string(),
+                          csv_for(series, spec.metrics[m]));
+      }
+    } else {
+      write_file_atomic((out / "csv" / (spec.name + ".csv")).string(), csv_for(series, ""));
+    }
+    md << report_section(spec, per_experiment[e], by_key, series);
+    for (std::size_t m = 0; m < spec.figures.size(); ++m) {
+      figure_index.push_back({{"name", spec.figures[m]},
+                              {"csv", spec.figures[m] + ".csv"},
+                              {"title", spec.title},
+                              {"xlabel", spec.axis_label},
+                              {"ylabel", spec.metric_labels.empty() ? spec.metrics[m]
+                                                                    : spec.metric_labels[m]},
+                              {"metric", spec.metrics[m]}});
+    }
+  }
+  // What the plotting script draws, so that it needs nothing but the output directory.
+  write_file_atomic((out / "csv" / "figures.json").string(), figure_index.dump(1) + "\n");
+
+  // Training curves and trajectory maps: the largest scenario of the |P| sweep (or the last
+  // point of the first experiment) — the paper's default setting.
+  std::size_t curve_experiment = 0;
+  for (std::size_t e = 0; e < specs.size(); ++e) {
+    if (specs[e].axis == "scenario.num_points") curve_experiment = e;
+  }
+  {
+    const auto& spec = specs[curve_experiment];
+    const auto& ejobs = per_experiment[curve_experiment];
+    std::string curves = "algorithm,seed_index,episode,test_return\n";
+    for (const auto& algorithm : spec.algorithms) {
+      for (const JobSpec* job : select_jobs(ejobs, spec, spec.values.size() - 1, algorithm)) {
+        const auto& r = by_key.at(job->key);
+        if (!r.contains("training_curve")) continue;
+        for (const auto& row : r["training_curve"]) {
+          curves += algorithm + "," + std::to_string(job->seed_index) + "," +
+                    std::to_string(row.at("episode").get<int>()) + "," +
+                    exact(row.at("test_return").get<double>()) + "\n";
+        }
+      }
+    }
+    write_file_atomic((out / "training_curves.csv").string(), curves);
+    md << "## Training curves and trajectories\n\n"
+       << "Test return (greedy on Q, fixed test episodes) against training episodes, "
+       << spec.name << " at " << spec.axis << " = " << format_axis_value(spec.values.back())
+       << ":\n\n![training curves](figures/training_curves.png)\n\n";
+    for (const auto& job : ejobs) {
+      const auto& r = by_key.at(job.key);
+      if (!r.contains("trajectory")) continue;
+      write_file_atomic((out / "trajectories" / (job.algorithm + ".json")).string(),
+                        r["trajectory"].dump(1) + "\n");
+      md << "![trajectory of " << job.algorithm << "](figures/trajectory_" << job.algorithm
+         << ".png)\n";
+    }
+    md << "\n";
+  }
+  write_file_atomic((out / "report.md").string(), md.str());
+
+  // Figures: drawn from the CSVs by a small matplotlib script, when it can run here.
+  std::string figures_note;
+  if (options.plot) {
+#ifdef UAVNAV_SOURCE_DIR
+    const std::string script = (fs::path(UAVNAV_SOURCE_DIR) / "scripts" / "plot_results.py").string();
+#else
+    const std::string script = "scripts/plot_results.py";
+#endif
+    const std::string probe = options.python + " -c 'import matplotlib' >/dev/null 2>&1";
+    if (std::system(probe.c_str()) == 0) {
+      const std::string cmd = options.python + " '" + script + "' '" + options.out_dir + "'";
+      if (std::system(cmd.c_str()) != 0) {
+        figures_note = "the plotting script failed; rerun: " + cmd;
+      }
+    } else {
+      figures_note = "python3 with matplotlib was not found, so no figures were drawn. Install "
+                     "it (scripts/bootstrap.sh, or apt-get install python3-matplotlib), then run: " +
+                     options.python + " " + script + " " + options.out_dir;
+    }
+  }
+  if (!figures_note.empty()) std::fprintf(stderr, "uavnav reproduce: %s\n", figures_note.c_str());
+  std::fprintf(stderr,
+               "uavnav reproduce: %d jobs (%d already finished, %d run). Report: %s; figures: %s\n",
+               report.total, report.skipped, report.ran, (out / "report.md").string().c_str(),
+               (out / "figures").string().c_str());
+  return 0;
+}
+
+}  // namespace uavnav::experiments

@@ -1,0 +1,112 @@
+#include "uavnav/experiments/simulate.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "uavnav/core/error.hpp"
+#include "uavnav/env/baselines.hpp"
+#include "uavnav/env/uav_env.hpp"
+
+namespace uavnav::experiments {
+
+std::vector<env::EpisodeMetrics> run_episodes(const env::UavGame& game, env::Policy& policy,
+                                              int episodes, std::uint64_t seed, Stream stream) {
+  if (episodes < 0) throw ConfigError("episodes must be >= 0, got " + std::to_string(episodes));
+  std::vector<env::EpisodeMetrics> out;
+  out.reserve(static_cast<std::size_t>(episodes));
+  std::unique_ptr<env::UavState> state;
+  for (int k = 0; k < episodes; ++k) {
+    const std::uint64_t episode_seed = derive_seed(seed, stream, static_cast<std::uint64_t>(k));
+    if (!state) {
+      state = game.new_state(episode_seed);
+    } else {
+      game.reset(static_cast<env::State&>(*state), episode_seed);
+    }
+    policy.begin_episode(episode_seed);
+    while (!state->is_terminal()) {
+      const int action = policy.select_action(*state);
+      if (!state->is_legal(action)) {
+        throw std::logic_error("policy " + policy.name() + " chose invalid joint action " +
+                               std::to_string(action) + " at slot " +
+                               std::to_string(state->time_slot()));
+      }
+      state->apply_action(action);
+    }
+    out.push_back(state->metrics());
+  }
+  return out;
+}
+
+std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& episodes) {
+  std::vector<MetricSummary> out;
+  std::vector<double> values(episodes.size());
+  for (const env::MetricInfo& info : env::metric_infos()) {
+    for (std::size_t k = 0; k < episodes.size(); ++k) values[k] = episodes[k].*(info.member);
+    out.push_back({info.name, mean_ci95(values)});
+  }
+  return out;
+}
+
+std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game) {
+  // A trained model (a directory) becomes a branch here.
+  return env::make_baseline_policy(spec, game);
+}
+
+SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
+                        std::uint64_t seed) {
+  if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
+  const env::UavGame game(config, seed);
+  const std::unique_ptr<env::Policy> policy = make_policy(policy_spec, game);
+  SimulateReport report;
+  report.policy = policy_spec;
+  report.seed = seed;
+  report.episodes = episodes;
+  report.num_points = game.num_points();
+  report.num_uavs = game.num_uavs();
+  report.horizon_slots = game.horizon_slots();
+  report.metrics = summarise(run_episodes(game, *policy, episodes, seed, Stream::kTestEpisode));
+  return report;
+}
+
+std::string simulate_report_json(const SimulateReport& report) {
+  nlohmann::ordered_json j;
+  j["command"] = "simulate";
+  j["policy"] = report.policy;
+  j["seed"] = report.seed;
+  j["episodes"] = report.episodes;
+  j["num_points"] = report.num_points;
+  j["num_uavs"] = report.num_uavs;
+  j["horizon_slots"] = report.horizon_slots;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  for (const MetricSummary& m : report.metrics) {
+    metrics[m.name] = {{"mean", m.value.mean},
+                       {"ci95", m.value.ci95_half_width},
+                       {"n", m.value.n}};
+  }
+  j["metrics"] = std::move(metrics);
+  return j.dump(2) + "\n";
+}
+
+std::string simulate_report_table(const SimulateReport& report) {
+  std::ostringstream out;
+  out << "policy " << report.policy << ", seed " << report.seed << ", " << report.episodes
+      << " episodes, |P| = " << report.num_points << ", |U| = " << report.num_uavs
+      << ", T = " << report.horizon_slots << " slots\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-22s %14s %12s  %s\n", "metric", "mean", "ci95 (+/-)",
+                "description");
+  out << line;
+  const auto& infos = env::metric_infos();
+  for (std::size_t k = 0; k < report.metrics.size(); ++k) {
+    const MetricSummary& m = report.metrics[k];
+    std::snprintf(line, sizeof line, "%-22s %14.6g %12.4g  %s\n", m.name.c_str(),
+                  m.value.mean, m.value.ci95_half_width,
+                  k < infos.size() ? infos[k].description : "");
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace uavnav::experiments

@@ -1,0 +1,179 @@
+#include "uavnav/rl/dqn.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "uavnav/core/error.hpp"
+
+namespace uavnav::rl {
+
+Algo parse_algo(const std::string& name) {
+  if (name == "dqn-replay") return Algo::kDqnReplay;
+  if (name == "dqn") return Algo::kDqn;
+  throw ConfigError("--algo '" + name + "': allowed values are 'dqn-replay' and 'dqn'");
+}
+
+std::string algo_name(Algo algo) { return algo == Algo::kDqnReplay ? "dqn-replay" : "dqn"; }
+
+namespace {
+[[noreturn]] void bad(const std::string& key, const std::string& value,
+                      const std::string& allowed) {
+  throw ConfigError("agent." + key + " = " + value + ": must be " + allowed);
+}
+}  // namespace
+
+void validate_agent_config(const AgentConfig& c) {
+  if (c.hidden_layers < 0 || c.hidden_layers > 8)
+    bad("hidden_layers", std::to_string(c.hidden_layers), "in [0, 8]");
+  if (c.hidden_units < 1 || c.hidden_units > 4096)
+    bad("hidden_units", std::to_string(c.hidden_units), "in [1, 4096]");
+  if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad("gamma", std::to_string(c.gamma), "in [0, 1]");
+  (void)parse_optimizer(c.optimizer);
+  (void)parse_loss(c.loss);
+  if (!(c.learning_rate > 0.0 && std::isfinite(c.learning_rate)))
+    bad("learning_rate", std::to_string(c.learning_rate), "> 0");
+  if (!(c.momentum >= 0.0 && c.momentum < 1.0))
+    bad("momentum", std::to_string(c.momentum), "in [0, 1)");
+  if (c.replay_capacity < 1) bad("replay_capacity", std::to_string(c.replay_capacity), ">= 1");
+  if (c.batch_size < 1) bad("batch_size", std::to_string(c.batch_size), ">= 1");
+  if (c.target_sync_steps < 1)
+    bad("target_sync_steps", std::to_string(c.target_sync_steps), ">= 1");
+  if (!(c.epsilon_start >= 0.0 && c.epsilon_start <= 1.0))
+    bad("epsilon_start", std::to_string(c.epsilon_start), "in [0, 1]");
+  if (!(c.epsilon_end >= 0.0 && c.epsilon_end <= 1.0))
+    bad("epsilon_end", std::to_string(c.epsilon_end), "in [0, 1]");
+  if (c.epsilon_decay_episodes < 0)
+    bad("epsilon_decay_episodes", std::to_string(c.epsilon_decay_episodes), ">= 0");
+  if (c.train_episodes < 1) bad("train_episodes", std::to_string(c.train_episodes), ">= 1");
+  if (c.learn_start_steps < 1)
+    bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 1");
+}
+
+std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_actions) {
+  std::vector<int> shape{obs_size};
+  for (int l = 0; l < config.hidden_layers; ++l) shape.push_back(config.hidden_units);
+  shape.push_back(num_actions);
+  return shape;
+}
+
+double epsilon_at(const AgentConfig& c, int episode) {
+  if (c.epsilon_decay_episodes <= 0 || episode >= c.epsilon_decay_episodes) return c.epsilon_end;
+  const double f = static_cast<double>(episode) / c.epsilon_decay_episodes;
+  return c.epsilon_start + f * (c.epsilon_end - c.epsilon_start);
+}
+
+GreedyActor::GreedyActor(const Mlp& net) : ws_(net, 1) {}
+
+int GreedyActor::act(const Mlp& net, std::span<const float> obs,
+                     std::span<const std::uint8_t> mask) {
+  std::copy(obs.begin(), obs.end(), ws_.input().data());
+  forward(net, ws_, 1);
+  return masked_argmax(ws_.output().data(), mask);
+}
+
+DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
+                   std::uint64_t seed)
+    : algo_(algo),
+      config_((validate_agent_config(config), config)),
+      obs_size_(obs_size),
+      num_actions_(num_actions),
+      batch_size_(algo == Algo::kDqn ? 1 : config.batch_size),
+      loss_(parse_loss(config.loss)),
+      gamma_(static_cast<float>(config.gamma)),
+      online_(network_shape(config, obs_size, num_actions)),
+      target_(online_.layer_sizes()),
+      optimizer_(parse_optimizer(config.optimizer), config.learning_rate, config.momentum,
+                 online_.num_params()),
+      memory_(algo == Algo::kDqn ? 1 : config.replay_capacity, obs_size, num_actions),
+      batch_(obs_size, num_actions, batch_size_),
+      online_ws_(online_, batch_size_),
+      target_ws_(online_, batch_size_),
+      actor_(online_),
+      targets_(Eigen::VectorXf::Zero(batch_size_)),
+      grad_(Eigen::VectorXf::Zero(online_.num_params())) {
+  online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
+  target_.params() = online_.params();
+  valid_.reserve(num_actions);
+}
+
+int DqnAgent::greedy_action(std::span<const float> obs, std::span<const std::uint8_t> mask) {
+  return actor_.act(online_, obs, mask);
+}
+
+int DqnAgent::select_action(std::span<const float> obs, std::span<const std::uint8_t> mask,
+                            double epsilon, Rng& rng) {
+  if (rng.uniform() < epsilon) {
+    valid_.clear();
+    for (int a = 0; a < num_actions_; ++a) {
+      if (mask[a] != 0) valid_.push_back(a);
+    }
+    if (valid_.empty()) throw std::invalid_argument("select_action: no valid action");
+    return valid_[rng.uniform_int(static_cast<std::uint32_t>(valid_.size()))];
+  }
+  const int a = greedy_action(obs, mask);
+  if (a < 0) throw std::invalid_argument("select_action: no valid action");
+  return a;
+}
+
+bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
+                       std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
+                       bool done, Rng& replay_rng, double* loss) {
+  memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done);
+  ++env_steps_;
+  if (env_steps_ < config_.learn_start_steps) return false;
+  memory_.sample(replay_rng, batch_size_, batch_);
+  const double l = update(batch_);
+  if (loss != nullptr) *loss = l;
+  return true;
+}
+
+double DqnAgent::update(const Batch& batch) {
+  const int n = batch.size;
+  // Target (eq. 25) with theta^-: max over the valid a' of s' (masked).
+  target_ws_.input().leftCols(n) = batch.next_obs.leftCols(n);
+  forward(target_, target_ws_, n);
+  const Eigen::MatrixXf& q_next = target_ws_.output();
+  for (int j = 0; j < n; ++j) {
+    float y = batch.rewards[j];
+    if (batch.done[j] == 0) {
+      const std::span<const std::uint8_t> mask(
+          batch.next_masks.data() + static_cast<std::ptrdiff_t>(j) * num_actions_, num_actions_);
+      const int best = masked_argmax(q_next.col(j).data(), mask);
+      if (best >= 0) y += gamma_ * q_next(best, j);
+    }
+    targets_[j] = y;
+  }
+  // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
+  online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
+  const std::span<const int> actions(batch.actions.data(), n);
+  forward_selected(online_, online_ws_, n, actions);
+  const double l = td_loss(loss_, online_ws_, targets_, n);
+  backward_selected(online_, online_ws_, n, actions, grad_);
+  optimizer_.step(online_.params(), grad_);
+  ++updates_;
+  if (updates_ % config_.target_sync_steps == 0) target_.params() = online_.params();
+  return l;
+}
+
+void DqnAgent::set_counters(std::int64_t env_steps, std::int64_t updates) {
+  env_steps_ = env_steps;
+  updates_ = updates;
+}
+
+QPolicy::QPolicy(Mlp net, std::string name)
+    : net_(std::move(net)),
+      name_(std::move(name)),
+      actor_(net_),
+      obs_(net_.input_size()),
+      mask_(net_.output_size()) {}
+
+int QPolicy::select_action(const env::State& state) {
+  state.observation(obs_);
+  state.legal_actions_mask(mask_);
+  const int a = actor_.act(net_, obs_, mask_);
+  if (a < 0) throw std::invalid_argument("QPolicy: no valid action");
+  return a;
+}
+
+}  // namespace uavnav::rl

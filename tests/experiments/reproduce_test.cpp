@@ -1,0 +1,134 @@
+// `uavnav sweep` / `uavnav reproduce`: identical outputs whatever the thread count or MPI
+// ranks, resumable after an interruption, and bad input refused.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "uavnav/core/atomic_file.hpp"
+#include "uavnav/experiments/experiment.hpp"
+
+namespace uavnav::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int status;
+  std::string output;
+};
+
+RunResult run_command(const std::string& command) {
+  RunResult r{-1, ""};
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
+  const int status = pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string sweep_file() { return std::string(UAVNAV_TEST_DATA_DIR) + "/data/tiny_sweep.toml"; }
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("uavnav_reproduce_test_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string sweep(const fs::path& out, const std::string& extra) {
+  return std::string(UAVNAV_CLI_PATH) + " sweep --config " + sweep_file() + " --out " +
+         out.string() + " --no-plot " + extra;
+}
+
+// The outputs that must not depend on how the jobs were run.
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  for (const char* f : {"runs.json", "csv/tiny_reward.csv", "csv/tiny_aoi.csv", "report.md",
+                        "training_curves.csv"}) {
+    SCOPED_TRACE(f);
+    ASSERT_TRUE(fs::exists(a / f));
+    ASSERT_TRUE(fs::exists(b / f));
+    EXPECT_EQ(read_file((a / f).string()), read_file((b / f).string()));
+  }
+}
+
+TEST(Reproduce, SameOutputsForOneAndTwoThreads) {
+  const auto one = fresh_dir("j1"), two = fresh_dir("j2");
+  const auto r1 = run_command(sweep(one, "--jobs 1"));
+  ASSERT_EQ(r1.status, 0) << r1.output;
+  const auto r2 = run_command(sweep(two, "--jobs 2"));
+  ASSERT_EQ(r2.status, 0) << r2.output;
+  expect_same_outputs(one, two);
+  // 2 points x 3 algorithms x 2 seeds.
+  int job_files = 0;
+  for (const auto& e : fs::directory_iterator(one / "jobs")) job_files += e.path().extension() == ".json";
+  EXPECT_EQ(job_files, 12);
+}
+
+TEST(Reproduce, InterruptedRunResumesToTheSameOutputs) {
+  const auto full = fresh_dir("full"), resumed = fresh_dir("resumed");
+  ASSERT_EQ(run_command(sweep(full, "--jobs 2")).status, 0);
+  ASSERT_EQ(run_command(sweep(resumed, "--jobs 2")).status, 0);
+  // Simulate a run killed part-way: half the job files gone, one truncated, no aggregates.
+  int k = 0;
+  for (const auto& e : fs::directory_iterator(resumed / "jobs")) {
+    if (k % 2 == 0) fs::remove(e.path());
+    if (k == 1) {
+      const std::string text = read_file(e.path().string());
+      write_file_atomic(e.path().string(), text.substr(0, text.size() / 2));
+    }
+    ++k;
+  }
+  fs::remove(resumed / "runs.json");
+  fs::remove(resumed / "report.md");
+  const auto r = run_command(sweep(resumed, "--jobs 2"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("already finished"), std::string::npos) << r.output;
+  expect_same_outputs(full, resumed);
+}
+
+TEST(Reproduce, MpiTwoRanksGiveTheThreadedResult) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const auto threaded = fresh_dir("threaded"), mpi = fresh_dir("mpi");
+  ASSERT_EQ(run_command(sweep(threaded, "--jobs 2")).status, 0);
+  // LeakSanitizer reports OpenMPI's own allocations; they are not ours.
+  const auto r = run_command("ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root "
+                             "--oversubscribe -np 2 " +
+                             sweep(mpi, "--jobs 1"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  expect_same_outputs(threaded, mpi);
+}
+
+TEST(Reproduce, BadInputIsRefusedWithStatus2) {
+  const auto out = fresh_dir("bad");
+  const auto missing = run_command(std::string(UAVNAV_CLI_PATH) +
+                                   " reproduce --experiments nosuch --out " + out.string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.output.find("nosuch"), std::string::npos) << missing.output;
+  const auto bad_set = run_command(sweep(out, "--set scenario.num_points=0"));
+  EXPECT_EQ(bad_set.status, 2) << bad_set.output;
+  EXPECT_FALSE(fs::exists(out / "runs.json"));
+}
+
+TEST(Reproduce, ShippedExperimentFilesLoad) {
+  const auto specs = load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  ASSERT_EQ(specs.size(), 4u);
+  const auto jobs = expand_jobs(specs, /*quick=*/true, 1, 0, {});
+  // Shared points deduplicate: the |P| = 14 point of fig3-7 equals fig8's threshold 0.7 and
+  // table2's gamma 0.7, so the total is below the sum of the experiments' jobs.
+  std::size_t sum = 0;
+  for (const auto& s : specs) sum += experiment_jobs(s, true, 1, 0, {}).size();
+  EXPECT_LT(jobs.size(), sum);
+  for (const auto& s : specs) {
+    if (s.name == "table2") {
+      EXPECT_EQ(s.values.size(), 6u);
+      EXPECT_EQ(s.paper_values.at("mean_ee_normalised").at("dqn").size(), 6u);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uavnav::experiments
