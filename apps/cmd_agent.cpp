@@ -1,7 +1,101 @@
+// `uavnav train` and `uavnav evaluate`: the learning agents (docs/parts/rl.md).
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
 #include "commands.hpp"
+#include "config_options.hpp"
+#include "uavnav/experiments/train.hpp"
 
 namespace uavnav::cli {
+namespace {
 
-void register_agent_commands(CLI::App& app) { (void)app; }
+struct TrainArgs {
+  std::string algo = "dqn-replay";
+  int points = 0;
+  int episodes = 0;
+  std::uint64_t seed = 1;
+  std::string out;
+  bool resume = false;
+  int checkpoint_every = 25;
+  bool quiet = false;
+  ConfigOptions config;
+};
+
+void run_train(const TrainArgs& args) {
+  ConfigOptions options = args.config;
+  if (args.points > 0) {
+    options.overrides.push_back("scenario.num_points=" + std::to_string(args.points));
+  }
+  experiments::TrainOptions o;
+  o.algo = args.algo;
+  o.config = options.build();
+  o.episodes = args.episodes;
+  o.seed = args.seed;
+  o.out_dir = args.out;
+  o.resume = args.resume;
+  o.checkpoint_every = args.checkpoint_every;
+  o.log = args.quiet ? nullptr : &std::cerr;
+  o.progress_bar = isatty(fileno(stderr)) != 0;
+  const experiments::TrainResult r = experiments::train(o);
+  std::cout << "trained " << args.algo << " for " << r.episodes_done << " episodes in " << r.wall_s
+            << " s: " << args.out << "/" << experiments::kModelFile << "\n";
+}
+
+struct EvaluateArgs {
+  std::string model;
+  int episodes = 100;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+}  // namespace
+
+void register_agent_commands(CLI::App& app) {
+  auto t = std::make_shared<TrainArgs>();
+  CLI::App* train = app.add_subcommand(
+      "train", "Train a DQN agent (Algorithm 1, step 2) and write a model directory");
+  train->add_option("--algo", t->algo, "dqn-replay (the paper's proposal) | dqn (its baseline)")
+      ->check(CLI::IsMember({"dqn-replay", "dqn"}))
+      ->capture_default_str();
+  train->add_option("--points", t->points, "|P|: overrides scenario.num_points")
+      ->check(CLI::Range(2, 1000));
+  train
+      ->add_option("--episodes", t->episodes,
+                   "training episodes (default: agent.train_episodes of the config)")
+      ->check(CLI::Range(1, 100000000));
+  train->add_option("--seed", t->seed, "run seed: graph, network init, training episodes")
+      ->capture_default_str();
+  train->add_option("--out", t->out, "output directory (model, config, training.csv)")->required();
+  train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
+  train->add_option("--checkpoint-every", t->checkpoint_every, "episodes between checkpoints")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  train->add_flag("--quiet", t->quiet, "no progress output");
+  add_config_options(train, t->config);
+  train->callback([t] { run_train(*t); });
+
+  auto e = std::make_shared<EvaluateArgs>();
+  CLI::App* evaluate = app.add_subcommand(
+      "evaluate",
+      "Test a trained model greedily (Algorithm 1, step 3) on its scenario; metrics with 95% CI");
+  evaluate->add_option("--model", e->model, "model directory written by `uavnav train`")
+      ->required();
+  evaluate->add_option("--episodes", e->episodes, "test episodes")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  evaluate->add_option("--seed", e->seed, "test seed (test episodes are disjoint from training)")
+      ->capture_default_str();
+  evaluate->add_flag("--json", e->json, "print JSON instead of a table");
+  evaluate->callback([e] {
+    const experiments::EvaluateReport r = experiments::evaluate(e->model, e->episodes, e->seed);
+    std::cout << (e->json ? experiments::evaluate_report_json(r)
+                          : experiments::evaluate_report_table(r));
+  });
+}
 
 }  // namespace uavnav::cli

@@ -69,7 +69,8 @@ struct LinkArgs {
 
 void reject_for_kind(const CLI::Option* opt, const std::string& kind) {
   if (opt->count() > 0) {
-    throw ConfigError(opt->get_name() + " does not apply to --kind " + kind);
+    const std::string other = kind == "uplink" ? "backhaul" : "uplink";
+    throw ConfigError(opt->get_name() + " applies only to --kind " + other + ", not " + kind);
   }
 }
 

@@ -39,8 +39,7 @@ void register_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run a policy over test episodes; print each metric's mean and 95% CI");
-  cmd->add_option("--policy", args->policy,
-                  "greedy | random | random-safe | stay | patrol")
+  cmd->add_option("--policy", args->policy, "greedy | random | random-safe | stay | patrol")
       ->required();
   cmd->add_option("--points", args->points, "|P|: overrides scenario.num_points")
       ->check(CLI::Range(2, 1000));

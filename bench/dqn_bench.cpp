@@ -32,8 +32,8 @@ void fill(DqnAgent& agent, int obs_size) {
     for (auto& x : s2) x = static_cast<float>(rng.uniform());
     for (auto& m : mask) m = rng.uniform() < 0.4 ? 1 : 0;
     mask[0] = 1;
-    agent.memory().push(s, static_cast<int>(rng.uniform_int(kActions)),
-                        static_cast<float>(rng.uniform(-1, 1)), s2, mask, rng.uniform() < 0.02);
+    agent.remember(s, static_cast<int>(rng.uniform_int(kActions)), rng.uniform(-1, 1), s2, mask,
+                   rng.uniform() < 0.02);
   }
 }
 
@@ -43,14 +43,14 @@ void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
   const int obs = UAVNAV_BENCH_OBS;
   DqnAgent agent(algo, config, obs, kActions, 1);
   fill(agent, obs);
-  uavnav::rl::Batch batch(obs, kActions, agent.batch_size());
+  uavnav::rl::Batch batch(obs, agent.batch_size());
   Rng rng(5);
   for (auto _ : st) {
     agent.memory().sample(rng, agent.batch_size(), batch);
     benchmark::DoNotOptimize(agent.update(batch));
   }
-  st.counters["updates_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  st.counters["updates_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_UpdateAdamBatch32(benchmark::State& st) { update_bench(st, "adam", Algo::kDqnReplay); }
@@ -75,8 +75,8 @@ void BM_SelectAction(benchmark::State& st) {
   for (auto _ : st) {
     benchmark::DoNotOptimize(agent.greedy_action(states[k++ & 63], mask));
   }
-  st.counters["actions_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()),
-                                                    benchmark::Counter::kIsRate);
+  st.counters["actions_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SelectAction);
 

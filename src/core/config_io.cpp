@@ -226,7 +226,18 @@ std::string shortest(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[64];
   const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
+  std::string s(buf, result.ptr);
+  // "2e+09" -> "2e9": the same value, easier to read (TOML accepts both).
+  const std::size_t e = s.find('e');
+  if (e != std::string::npos) {
+    std::size_t digits = e + 1;
+    std::string exponent;
+    if (s[digits] == '-') exponent += s[digits++];
+    if (s[digits] == '+') ++digits;
+    while (digits + 1 < s.size() && s[digits] == '0') ++digits;
+    s = s.substr(0, e + 1) + exponent + s.substr(digits);
+  }
+  return s;
 }
 
 // As a TOML float: "2000" would read back as an integer.
@@ -290,6 +301,12 @@ std::string type_name(Kind kind) {
   return "?";
 }
 
+// Bounds up to ten million in full ("100000"), larger ones as "1e12".
+std::string bound_text(double v) {
+  if (v == std::floor(v) && std::fabs(v) <= 1e7) return std::to_string(static_cast<long>(v));
+  return shortest(v);
+}
+
 std::string allowed_text(const Entry& e) {
   if (e.kind == Kind::kString) {
     std::string s = "one of";
@@ -300,7 +317,7 @@ std::string allowed_text(const Entry& e) {
     return s;
   }
   return std::string(e.kind == Kind::kInt ? "integer" : "float") + " in " +
-         (e.range.lo_open ? "(" : "[") + shortest(e.range.lo) + ", " + shortest(e.range.hi) +
+         (e.range.lo_open ? "(" : "[") + bound_text(e.range.lo) + ", " + bound_text(e.range.hi) +
          (e.range.hi_open ? ")" : "]");
 }
 

@@ -1,6 +1,7 @@
 #include "uavnav/env/baselines.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -104,10 +105,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Dijkstra by link length from `source` over the points with allowed[p] != 0; ties go to the
-// lower point index (first settled, then lower parent). parent[source] = -1, unreachable -2.
+// Dijkstra from `source` where entering point q costs the link length plus entry_cost[q]
+// (infinite: forbidden); ties go to the lower point index. parent[source] = -1, unreachable
+// points -2.
 void shortest_path_tree(const scenario::TrajectoryGraph& graph, int source,
-                        const std::vector<std::uint8_t>& allowed, std::vector<int>& parent,
+                        const std::vector<double>& entry_cost, std::vector<int>& parent,
                         std::vector<double>& dist) {
   const int n = graph.num_points();
   parent.assign(static_cast<std::size_t>(n), -2);
@@ -123,8 +125,8 @@ void shortest_path_tree(const scenario::TrajectoryGraph& graph, int source,
     if (best < 0) break;
     done[best] = 1;
     for (const scenario::Link& link : graph.adjacency[best]) {
-      if (allowed[link.to] == 0 || done[link.to] != 0) continue;
-      const double d = dist[best] + link.length_m;
+      if (entry_cost[link.to] == kInf || done[link.to] != 0) continue;
+      const double d = dist[best] + link.length_m + entry_cost[link.to];
       if (d < dist[link.to] || (d == dist[link.to] && best < parent[link.to])) {
         dist[link.to] = d;
         parent[link.to] = best;
@@ -159,37 +161,48 @@ void PatrolPolicy::plan(const UavState& state) {
   const int n = graph.num_points();
   const int num_uavs = game_.num_uavs();
   const int b = scenario::kBsPoint;
-  std::vector<int> region(static_cast<std::size_t>(n), -1);  // owning UAV per point
+  constexpr int kNobody = -2;  // visited on the way to b, patrolled by nobody
+  std::vector<int> region(static_cast<std::size_t>(n), -1);  // patrolling UAV per point
+  std::vector<std::uint32_t> visitors(static_cast<std::size_t>(n), 0);
   std::vector<int> start(static_cast<std::size_t>(num_uavs));
   for (int u = 0; u < num_uavs; ++u) {
     start[u] = state.uav_point(u);
-    if (start[u] != b) region[start[u]] = u;
+    visitors[start[u]] |= 1u << u;
   }
   std::vector<int> parent;
   std::vector<double> dist;
-  std::vector<std::uint8_t> allowed(static_cast<std::size_t>(n));
-  // 1. Each UAV claims a shortest path from its start to b through unclaimed points. When
-  //    every such path is blocked it flies the plain shortest path (and may break (15)).
-  std::vector<std::vector<std::uint8_t>> transit(static_cast<std::size_t>(num_uavs),
-                                                 std::vector<std::uint8_t>(n, 0));
+  std::vector<double> cost(static_cast<std::size_t>(n));
+  approach_.assign(static_cast<std::size_t>(num_uavs), {});
+  // 1. Each UAV's way to b: the shortest path through the fewest points that other UAVs
+  //    start at or pass on their way. A point two UAVs visit is patrolled by nobody (any
+  //    further entry would break (15)); so (15) can break only on these first flights.
+  constexpr double kForeignCost = 1e9;
   for (int u = 0; u < num_uavs; ++u) {
     if (start[u] == b) continue;
-    for (int p = 0; p < n; ++p) allowed[p] = (p == b || region[p] < 0 || region[p] == u);
-    shortest_path_tree(graph, b, allowed, parent, dist);
-    if (parent[start[u]] == -2) {
-      std::fill(allowed.begin(), allowed.end(), 1);
-      shortest_path_tree(graph, b, allowed, parent, dist);
+    for (int p = 0; p < n; ++p) {
+      cost[p] = (p == b || (visitors[p] & ~(1u << u)) == 0) ? 0.0 : kForeignCost;
     }
-    for (const int q : path_to_root(parent, start[u])) {
-      if (q == b) continue;
-      if (region[q] < 0) region[q] = u;
-      if (region[q] != u) transit[u][q] = 1;
+    shortest_path_tree(graph, b, cost, parent, dist);
+    approach_[u] = path_to_root(parent, start[u]);
+    for (const int q : approach_[u]) visitors[q] |= 1u << u;
+  }
+  for (int p = 0; p < n; ++p) {
+    if (p == b || visitors[p] == 0) continue;
+    const bool single = (visitors[p] & (visitors[p] - 1)) == 0;
+    region[p] = single ? std::countr_zero(visitors[p]) : kNobody;
+  }
+  // A UAV patrols only what it reaches through b and its own points.
+  for (int u = 0; u < num_uavs; ++u) {
+    for (int p = 0; p < n; ++p) cost[p] = (p == b || region[p] == u) ? 0.0 : kInf;
+    shortest_path_tree(graph, b, cost, parent, dist);
+    for (int p = 0; p < n; ++p) {
+      if (region[p] == u && parent[p] == -2) region[p] = kNobody;
     }
   }
   // 2. Grow the regions: the UAV with the fewest points takes its frontier point closest to
   //    b (ties: lower UAV, then lower point index).
-  std::fill(allowed.begin(), allowed.end(), 1);
-  shortest_path_tree(graph, b, allowed, parent, dist);
+  std::fill(cost.begin(), cost.end(), 0.0);
+  shortest_path_tree(graph, b, cost, parent, dist);
   const std::vector<double> dist_to_b = dist;
   std::vector<int> load(static_cast<std::size_t>(num_uavs), 0);
   for (int p = 0; p < n; ++p) {
@@ -204,7 +217,7 @@ void PatrolPolicy::plan(const UavState& state) {
         if (p != b && region[p] != u) continue;
         for (const scenario::Link& link : graph.adjacency[p]) {
           const int q = link.to;
-          if (q == b || region[q] >= 0) continue;
+          if (q == b || region[q] != -1) continue;
           if (frontier < 0 || dist_to_b[q] < dist_to_b[frontier] ||
               (dist_to_b[q] == dist_to_b[frontier] && q < frontier)) {
             frontier = q;
@@ -220,16 +233,15 @@ void PatrolPolicy::plan(const UavState& state) {
     region[best_point] = best_uav;
     ++load[best_uav];
   }
-  // 3. Per UAV: shortest-path tree of its region (plus b and transit points) rooted at b;
-  //    targets in depth-first preorder (children by index); cycle = b -> p, dwell, p -> b.
+  // 3. Per UAV: shortest-path tree of its region plus b, rooted at b; targets in depth-first
+  //    preorder (children by index); per target: fly b -> p, stay, fly p -> b.
   assigned_points_.assign(static_cast<std::size_t>(num_uavs), {});
   cycles_.assign(static_cast<std::size_t>(num_uavs), {});
-  approach_.assign(static_cast<std::size_t>(num_uavs), {});
   cursor_.assign(static_cast<std::size_t>(num_uavs), 0);
   on_cycle_.assign(static_cast<std::size_t>(num_uavs), false);
   for (int u = 0; u < num_uavs; ++u) {
-    for (int p = 0; p < n; ++p) allowed[p] = (p == b || region[p] == u || transit[u][p] != 0);
-    shortest_path_tree(graph, b, allowed, parent, dist);
+    for (int p = 0; p < n; ++p) cost[p] = (p == b || region[p] == u) ? 0.0 : kInf;
+    shortest_path_tree(graph, b, cost, parent, dist);
     std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
     for (int p = 0; p < n; ++p) {
       if (parent[p] >= 0) children[parent[p]].push_back(p);
@@ -238,16 +250,15 @@ void PatrolPolicy::plan(const UavState& state) {
     while (!stack.empty()) {
       const int p = stack.back();
       stack.pop_back();
-      if (p != b && region[p] == u) assigned_points_[u].push_back(p);
+      if (p != b) assigned_points_[u].push_back(p);
       for (auto it = children[p].rbegin(); it != children[p].rend(); ++it) stack.push_back(*it);
     }
     for (const int target : assigned_points_[u]) {
-      std::vector<int> up = path_to_root(parent, target);  // ... , b
+      const std::vector<int> up = path_to_root(parent, target);  // parent(target), ..., b
       for (auto it = up.rbegin() + 1; it != up.rend(); ++it) cycles_[u].push_back(*it);
       for (int k = 0; k < dwell_slots_; ++k) cycles_[u].push_back(target);
       for (const int q : up) cycles_[u].push_back(q);
     }
-    if (start[u] != b) approach_[u] = path_to_root(parent, start[u]);
   }
   planned_ = true;
 }

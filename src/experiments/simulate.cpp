@@ -8,6 +8,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/train.hpp"
 
 namespace uavnav::experiments {
 
@@ -50,7 +51,8 @@ std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& epi
 }
 
 std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game) {
-  // A trained model (a directory) becomes a branch here.
+  // A trained model: a directory written by `uavnav train`, or its model.uavnav.
+  if (is_model_spec(spec)) return load_model_policy(spec, game);
   return env::make_baseline_policy(spec, game);
 }
 
@@ -81,9 +83,7 @@ std::string simulate_report_json(const SimulateReport& report) {
   j["horizon_slots"] = report.horizon_slots;
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
   for (const MetricSummary& m : report.metrics) {
-    metrics[m.name] = {{"mean", m.value.mean},
-                       {"ci95", m.value.ci95_half_width},
-                       {"n", m.value.n}};
+    metrics[m.name] = {{"mean", m.value.mean}, {"ci95", m.value.ci95_half_width}, {"n", m.value.n}};
   }
   j["metrics"] = std::move(metrics);
   return j.dump(2) + "\n";
@@ -101,9 +101,8 @@ std::string simulate_report_table(const SimulateReport& report) {
   const auto& infos = env::metric_infos();
   for (std::size_t k = 0; k < report.metrics.size(); ++k) {
     const MetricSummary& m = report.metrics[k];
-    std::snprintf(line, sizeof line, "%-22s %14.6g %12.4g  %s\n", m.name.c_str(),
-                  m.value.mean, m.value.ci95_half_width,
-                  k < infos.size() ? infos[k].description : "");
+    std::snprintf(line, sizeof line, "%-22s %14.6g %12.4g  %s\n", m.name.c_str(), m.value.mean,
+                  m.value.ci95_half_width, k < infos.size() ? infos[k].description : "");
     out << line;
   }
   return out.str();

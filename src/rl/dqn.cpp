@@ -86,10 +86,10 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       optimizer_(parse_optimizer(config.optimizer), config.learning_rate, config.momentum,
                  online_.num_params()),
       memory_(algo == Algo::kDqn ? 1 : config.replay_capacity, obs_size, num_actions),
-      batch_(obs_size, num_actions, batch_size_),
+      batch_(obs_size, batch_size_),
       online_ws_(online_, batch_size_),
-      target_ws_(online_, batch_size_),
       actor_(online_),
+      target_actor_(online_),
       targets_(Eigen::VectorXf::Zero(batch_size_)),
       grad_(Eigen::VectorXf::Zero(online_.num_params())) {
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
@@ -116,10 +116,31 @@ int DqnAgent::select_action(std::span<const float> obs, std::span<const std::uin
   return a;
 }
 
+float DqnAgent::bootstrap_value(std::span<const float> next_obs,
+                                std::span<const std::uint8_t> next_mask, bool done) {
+  if (done) return 0.0f;
+  const int best = target_actor_.act(target_, next_obs, next_mask);
+  return best < 0 ? 0.0f : target_actor_.last_q()[best];
+}
+
+void DqnAgent::refresh_bootstrap_values() {
+  for (int i = 0; i < memory_.size(); ++i) {
+    memory_.set_next_value(
+        i, bootstrap_value(memory_.next_obs_at(i), memory_.next_mask_at(i), memory_.done_at(i)));
+  }
+}
+
+void DqnAgent::remember(std::span<const float> obs, int action, double reward,
+                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
+                        bool done) {
+  const int slot = memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done);
+  memory_.set_next_value(slot, bootstrap_value(next_obs, next_mask, done));
+}
+
 bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                        bool done, Rng& replay_rng, double* loss) {
-  memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done);
+  remember(obs, action, reward, next_obs, next_mask, done);
   ++env_steps_;
   if (env_steps_ < config_.learn_start_steps) return false;
   memory_.sample(replay_rng, batch_size_, batch_);
@@ -130,20 +151,8 @@ bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
 
 double DqnAgent::update(const Batch& batch) {
   const int n = batch.size;
-  // Target (eq. 25) with theta^-: max over the valid a' of s' (masked).
-  target_ws_.input().leftCols(n) = batch.next_obs.leftCols(n);
-  forward(target_, target_ws_, n);
-  const Eigen::MatrixXf& q_next = target_ws_.output();
-  for (int j = 0; j < n; ++j) {
-    float y = batch.rewards[j];
-    if (batch.done[j] == 0) {
-      const std::span<const std::uint8_t> mask(
-          batch.next_masks.data() + static_cast<std::ptrdiff_t>(j) * num_actions_, num_actions_);
-      const int best = masked_argmax(q_next.col(j).data(), mask);
-      if (best >= 0) y += gamma_ * q_next(best, j);
-    }
-    targets_[j] = y;
-  }
+  // Targets of eq. (25): v is the masked max over a' under theta^-, cached in M.
+  targets_.head(n) = batch.rewards.head(n) + gamma_ * batch.next_values.head(n);
   // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
   const std::span<const int> actions(batch.actions.data(), n);
@@ -152,7 +161,10 @@ double DqnAgent::update(const Batch& batch) {
   backward_selected(online_, online_ws_, n, actions, grad_);
   optimizer_.step(online_.params(), grad_);
   ++updates_;
-  if (updates_ % config_.target_sync_steps == 0) target_.params() = online_.params();
+  if (updates_ % config_.target_sync_steps == 0) {
+    target_.params() = online_.params();
+    refresh_bootstrap_values();
+  }
   return l;
 }
 

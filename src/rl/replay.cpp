@@ -5,13 +5,12 @@
 
 namespace uavnav::rl {
 
-Batch::Batch(int obs_size, int num_actions, int max_batch)
+Batch::Batch(int obs_size, int max_batch)
     : obs(Eigen::MatrixXf::Zero(obs_size, max_batch)),
-      next_obs(Eigen::MatrixXf::Zero(obs_size, max_batch)),
       actions(max_batch, 0),
       rewards(Eigen::VectorXf::Zero(max_batch)),
-      done(max_batch, 0),
-      next_masks(static_cast<std::size_t>(num_actions) * max_batch, 0) {}
+      next_values(Eigen::VectorXf::Zero(max_batch)),
+      done(max_batch, 0) {}
 
 ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
     : capacity_(capacity), obs_size_(obs_size), num_actions_(num_actions) {
@@ -22,33 +21,34 @@ ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
   next_obs_ = Eigen::MatrixXf::Zero(obs_size, capacity);
   actions_.assign(capacity, 0);
   rewards_ = Eigen::VectorXf::Zero(capacity);
+  next_values_ = Eigen::VectorXf::Zero(capacity);
   done_.assign(capacity, 0);
   next_masks_.assign(static_cast<std::size_t>(num_actions) * capacity, 0);
 }
 
-void ReplayMemory::push(std::span<const float> obs, int action, float reward,
-                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
-                        bool done) {
+int ReplayMemory::push(std::span<const float> obs, int action, float reward,
+                       std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
+                       bool done) {
   const int i = next_;
   std::copy(obs.begin(), obs.end(), obs_.col(i).data());
   std::copy(next_obs.begin(), next_obs.end(), next_obs_.col(i).data());
   actions_[i] = action;
   rewards_[i] = reward;
+  next_values_[i] = 0.0f;
   done_[i] = done ? 1 : 0;
   std::copy(next_mask.begin(), next_mask.end(),
             next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_);
   next_ = (next_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
+  return i;
 }
 
 void ReplayMemory::gather(int i, int j, Batch& out) const {
   out.obs.col(j) = obs_.col(i);
-  out.next_obs.col(j) = next_obs_.col(i);
   out.actions[j] = actions_[i];
   out.rewards[j] = rewards_[i];
+  out.next_values[j] = next_values_[i];
   out.done[j] = done_[i];
-  std::copy_n(next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_, num_actions_,
-              out.next_masks.begin() + static_cast<std::ptrdiff_t>(j) * num_actions_);
 }
 
 void ReplayMemory::sample(Rng& rng, int n, Batch& out) const {

@@ -46,17 +46,25 @@ struct Candidate {
 };
 
 // Places points; false when rejection sampling runs out of attempts.
+// Each point is uniform in the area subject to: >= min_separation_m from every placed point,
+// and within one slot's flight of some placed point (of b itself for the first num_uavs), so
+// that a connected graph in which b has num_uavs links exists for the linking pass to find.
 bool place_points(const Config& config, Rng& rng, std::vector<Point>& points) {
   const auto& sc = config.scenario;
+  const double max_link_m = config.propulsion.max_speed_mps * sc.slot_s;
   points.clear();
   points.push_back({sc.area_m / 2.0, sc.area_m / 2.0});  // b at the centre
   for (int p = 1; p < sc.num_points; ++p) {
     bool placed = false;
     for (int attempt = 0; attempt < kMaxPointAttemptsPerPoint && !placed; ++attempt) {
       const Point cand{rng.uniform(0.0, sc.area_m), rng.uniform(0.0, sc.area_m)};
-      placed = std::all_of(points.begin(), points.end(), [&](const Point& q) {
-        return distance_m(cand, q) >= sc.min_separation_m;
-      });
+      bool separated = true, reachable = false;
+      for (size_t q = 0; q < points.size() && separated; ++q) {
+        const double d = distance_m(cand, points[q]);
+        separated = d >= sc.min_separation_m;
+        if (d <= max_link_m && (p > sc.num_uavs || q == kBsPoint)) reachable = true;
+      }
+      placed = separated && reachable;
       if (placed) points.push_back(cand);
     }
     if (!placed) return false;

@@ -144,23 +144,23 @@ void ExpectUsageError(const std::string& args, const std::string& option,
 }
 
 TEST(LinkCli, BadInputExitsWithStatus2AndSaysWhy) {
-  ExpectUsageError("link --kind uplink --height-m -5 --ground-distance-m 10", "--height-m", "-5");
+  ExpectUsageError("link --kind uplink --height-m -5 --ground-distance-m 10", "--height-m", "= -5");
   ExpectUsageError("link --kind uplink --height-m 100 --ground-distance-m nan",
-                   "--ground-distance-m", "nan");
+                   "--ground-distance-m", "= nan");
   ExpectUsageError("link --kind backhaul --height-m inf --ground-distance-m 10", "--height-m",
-                   "inf");
+                   "= inf");
   ExpectUsageError("link --kind uplink --height-m 100 --ground-distance-m 10 --devices 0",
-                   "--devices", "0");
+                   "--devices", "= 0");
   ExpectUsageError("link --kind satellite --height-m 100 --ground-distance-m 10", "--kind",
-                   "satellite");
+                   "= 'satellite'");
   ExpectUsageError("link --kind uplink --height-m 100 --ground-distance-m 10 --freq-ghz 0",
-                   "--freq-ghz", ">");
-  ExpectUsageError("link --kind uplink --height-m 0 --ground-distance-m 0", "--height-m", "0");
+                   "--freq-ghz", "= 0");
+  ExpectUsageError("link --kind uplink --height-m 0 --ground-distance-m 0", "--height-m", "= 0");
   ExpectUsageError("link --kind backhaul --height-m 100 --ground-distance-m 10 --devices 5",
                    "--devices", "uplink");
-  ExpectUsageError("propulsion --speed-mps 0", "--speed-mps", "0");
-  ExpectUsageError("propulsion --speed-mps -3", "--speed-mps", "-3");
-  ExpectUsageError("propulsion --speed-mps 30 --accel-mps2 nan", "--accel-mps2", "nan");
+  ExpectUsageError("propulsion --speed-mps 0", "--speed-mps", "= 0");
+  ExpectUsageError("propulsion --speed-mps -3", "--speed-mps", "= -3");
+  ExpectUsageError("propulsion --speed-mps 30 --accel-mps2 nan", "--accel-mps2", "= nan");
 }
 
 }  // namespace

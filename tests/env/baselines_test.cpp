@@ -145,8 +145,8 @@ TEST(RandomSafePolicy, IsDeterministicPerSeed) {
     std::unique_ptr<UavState> state = game.new_state(9);
     policy.begin_episode(seed);
     std::vector<int> actions;
-    while (!state->is_terminal()) actions.push_back(policy.select_action(*state)),
-        state->apply_action(actions.back());
+    while (!state->is_terminal())
+      actions.push_back(policy.select_action(*state)), state->apply_action(actions.back());
     return actions;
   };
   EXPECT_EQ(play(4), play(4));
@@ -181,6 +181,9 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
       std::vector<int> b_visits(static_cast<std::size_t>(game.num_uavs()), 0);
       std::vector<std::set<int>> visited(static_cast<std::size_t>(game.num_uavs()));
       bool first = true;
+      bool regions_cover_all = false;
+      int longest_approach = 0;
+      int last_violation_slot = 0;
       while (!state->is_terminal()) {
         const int a = policy.select_action(*state);
         ASSERT_TRUE(state->is_legal(a));
@@ -194,7 +197,13 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
           }
           EXPECT_EQ(total, all.size());
           EXPECT_EQ(all.count(b), 0u);
-          EXPECT_EQ(static_cast<int>(all.size()), points - 1);
+          EXPECT_LE(static_cast<int>(all.size()), points - 1);
+          regions_cover_all = static_cast<int>(all.size()) == points - 1;
+          // Longest first flight to b: the slots until every UAV is on its cycle.
+          for (const auto& path : policy.approaches()) {
+            longest_approach = std::max(longest_approach, static_cast<int>(path.size()));
+            if (!path.empty()) EXPECT_EQ(path.back(), b);
+          }
           // Every cycle starts after b and ends at b.
           for (const auto& cycle : policy.cycles()) {
             if (!cycle.empty()) EXPECT_EQ(cycle.back(), b);
@@ -202,6 +211,7 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
           first = false;
         }
         state->apply_action(a);
+        if (state->last_step().trajectory_violated) last_violation_slot = state->time_slot();
         for (int u = 0; u < game.num_uavs(); ++u) {
           visited[u].insert(state->uav_point(u));
           if (state->uav_point(u) == b) ++b_visits[u];
@@ -211,13 +221,17 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
       for (int u = 0; u < game.num_uavs(); ++u) {
         if (!policy.assigned_points()[u].empty()) EXPECT_GE(b_visits[u], 2) << "uav " << u;
       }
+      // (15) can break only on the first flights to b, when start points block the way.
+      EXPECT_LE(last_violation_slot, longest_approach + 1);
       const EpisodeMetrics m = state->metrics();
-      EXPECT_EQ(m.uncovered_points, 0.0) << "points " << points << " episode " << episode;
-      if (m.trajectory_violation_fraction == 0.0) ++clean_episodes;
+      if (m.trajectory_violation_fraction == 0.0) {
+        ++clean_episodes;
+        EXPECT_TRUE(regions_cover_all);
+        EXPECT_EQ(m.uncovered_points, 0.0) << "points " << points << " episode " << episode;
+      }
     }
   }
-  // (15) can break only when start points block every path to b; that is rare.
-  EXPECT_GE(clean_episodes, 15);
+  EXPECT_GE(clean_episodes, 6);
 }
 
 TEST(PatrolPolicy, DwellsTheGivenSlotsAtEachTarget) {

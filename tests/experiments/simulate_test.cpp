@@ -31,7 +31,8 @@ CliResult run_cli(const std::string& args) {
   if (pipe == nullptr) return result;
   std::array<char, 4096> buffer{};
   std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
@@ -101,7 +102,13 @@ TEST(Simulate, RunsEveryPolicyForEveryPointCount) {
       ASSERT_EQ(report.metrics.size(), env::metric_infos().size());
       for (const auto& m : report.metrics) {
         EXPECT_TRUE(std::isfinite(m.value.mean)) << policy << " " << points << " " << m.name;
-        if (m.name == "slots") EXPECT_EQ(m.value.mean, config.scenario.horizon_slots);
+        if (m.name == "slots") {  // fewer when every battery empties
+          EXPECT_GE(m.value.mean, 1.0);
+          EXPECT_LE(m.value.mean, config.scenario.horizon_slots);
+        }
+        if (policy == "stay" && m.name == "slots") {
+          EXPECT_EQ(m.value.mean, config.scenario.horizon_slots);  // loitering lasts
+        }
       }
     }
   }

@@ -88,7 +88,7 @@ TEST(GraphTest, ImpossibleConfigsThrowConfigErrorNamingKeys) {
     EXPECT_NE(msg.find("scenario.area_m"), std::string::npos) << msg;
   }
   Config sparse;
-  sparse.scenario.area_m = 20000.0;  // points far beyond one slot's flight
+  sparse.scenario.min_separation_m = 700.0;  // no link of <= 600 m can exist
   EXPECT_THROW(generate_graph(sparse, 1), ConfigError);
   Config degree;
   degree.scenario.num_uavs = 5;  // b needs 5 links but max_degree is 4

@@ -1,7 +1,7 @@
 // The one typed configuration of a uavnav run: every parameter of the paper's Table I and of
 // shared/design/model-notes.md, with the paper's values as defaults and units in the names.
-// Serialisation (TOML), overrides (--set key=value) and validation live in config.cpp; the
-// schema there is the single list of keys, types, ranges and documentation.
+// Serialisation (TOML, JSON), overrides (--set key=value) and validation live in config_io.cpp;
+// the schema there is the single list of keys, types, ranges and documentation.
 #pragma once
 
 #include <cstdint>

@@ -71,10 +71,11 @@ class GreedyPolicy : public Policy {
 };
 
 // A fixed patrol built from the graph and the start points alone (docs/parts/policies.md).
-// At the first slot the non-b points are split into one region per UAV: each UAV claims a
-// shortest path from its start point to b, then the UAV with the fewest points repeatedly
-// takes the unclaimed point next to its region (or to b) that is closest to b. So no two UAVs
-// ever share a point other than b and (15) holds (unless start points block every path).
+// At the first slot the non-b points are split into one region per UAV: each UAV's first
+// flight to b is the shortest path through the fewest points other UAVs visit; points it
+// visits alone become its region, points two UAVs visit nobody's; then the UAV with the
+// fewest points repeatedly takes the free point next to its region (or to b) that is closest
+// to b. So (15) can break only on the first flights, when start points block the way.
 // A UAV first flies back to b, then cycles over its region's points in depth-first order of
 // its region's shortest-path tree: fly b -> p, stay at p for `dwell_slots` slots (the arrival
 // slot included), fly p -> b; next point.
@@ -89,6 +90,8 @@ class PatrolPolicy : public Policy {
   // patrol order, and one cycle of the positions it occupies slot after slot, from b to b.
   const std::vector<std::vector<int>>& assigned_points() const { return assigned_points_; }
   const std::vector<std::vector<int>>& cycles() const { return cycles_; }
+  // Per UAV: the first flight from its start point to b (start excluded; empty at b).
+  const std::vector<std::vector<int>>& approaches() const { return approach_; }
 
  private:
   void plan(const UavState& state);
@@ -98,8 +101,8 @@ class PatrolPolicy : public Policy {
   int dwell_slots_;
   std::vector<std::vector<int>> assigned_points_;
   std::vector<std::vector<int>> cycles_;
-  std::vector<std::vector<int>> approach_;  // per UAV: start -> b, start excluded
-  std::vector<std::size_t> cursor_;         // per UAV: next index in approach or cycle
+  std::vector<std::vector<int>> approach_;
+  std::vector<std::size_t> cursor_;  // per UAV: next index in approach or cycle
   std::vector<bool> on_cycle_;
   std::vector<int> moves_;
   bool planned_ = false;

@@ -61,6 +61,11 @@ class DqnAgent {
                     Rng& rng);
   int greedy_action(std::span<const float> obs, std::span<const std::uint8_t> mask);
 
+  // Alg. 1 line 9: stores the transition in M with its bootstrap value under theta^-.
+  void remember(std::span<const float> obs, int action, double reward,
+                std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
+                bool done);
+
   // Alg. 1 lines 9-14: stores (s, a, R, s', mask(s'), done); once learn_start_steps
   // transitions were seen, draws a minibatch (dqn: the newest transition) and updates theta.
   // Returns true when an update happened, with its loss in *loss.
@@ -69,10 +74,17 @@ class DqnAgent {
                Rng& replay_rng, double* loss);
 
   // One gradient step on `batch` (first batch.size columns): targets
-  // y = R + gamma (1 - done) max_{a' valid in s'} Q(s', a'; theta^-) (eqs. 25-27),
-  // loss on Q(s, a; theta) of the chosen action only; syncs theta^- every
-  // target_sync_steps updates. Returns the loss.
+  // y = R + gamma v, v = (1 - done) max_{a' valid in s'} Q(s', a'; theta^-) (eqs. 25-27, v
+  // cached in M), loss on Q(s, a; theta) of the chosen action only; every
+  // target_sync_steps updates theta^- <- theta and the cached values are refreshed.
+  // Returns the loss.
   double update(const Batch& batch);
+
+  // v of eq. (25) for one next state under the current theta^- (0 when done).
+  float bootstrap_value(std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
+                        bool done);
+  // Recomputes v of every stored transition (after theta^- changed).
+  void refresh_bootstrap_values();
 
   Algo algo() const { return algo_; }
   const AgentConfig& config() const { return config_; }
@@ -101,8 +113,8 @@ class DqnAgent {
   Optimizer optimizer_;
   ReplayMemory memory_;
   Batch batch_;
-  Workspace online_ws_, target_ws_;
-  GreedyActor actor_;
+  Workspace online_ws_;
+  GreedyActor actor_, target_actor_;
   Eigen::VectorXf targets_;
   Eigen::VectorXf grad_;
   std::vector<int> valid_;  // scratch for exploration

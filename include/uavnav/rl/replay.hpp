@@ -1,6 +1,11 @@
 // Experience replay memory M of Algorithm 1 (lines 9-10): a ring buffer of transitions
 // (s, a, R, s', mask(s'), done) with uniform sampling, eq. (27)'s U(M). Storage is allocated
 // once at construction; push and sample do not allocate.
+//
+// Each slot also holds its bootstrap value v = (1 - done) max_{a' valid in s'} Q(s', a';
+// theta^-) of eq. (25). theta^- only changes at a target sync, so the agent computes v once
+// when a transition is stored and refreshes every slot after each sync, instead of running
+// the target network over every minibatch: the same targets, far less work.
 #pragma once
 
 #include <Eigen/Core>
@@ -14,14 +19,13 @@ namespace uavnav::rl {
 
 // A minibatch in column layout (batch as columns), sized for at most max_batch samples.
 struct Batch {
-  Batch(int obs_size, int num_actions, int max_batch);
-  Eigen::MatrixXf obs;                   // obs_size x max_batch
-  Eigen::MatrixXf next_obs;              // obs_size x max_batch
-  std::vector<int> actions;              // max_batch
-  Eigen::VectorXf rewards;               // max_batch
-  std::vector<std::uint8_t> done;        // max_batch
-  std::vector<std::uint8_t> next_masks;  // num_actions x max_batch, column j = mask of s'_j
-  int size = 0;                          // samples filled
+  Batch(int obs_size, int max_batch);
+  Eigen::MatrixXf obs;             // obs_size x max_batch
+  std::vector<int> actions;        // max_batch
+  Eigen::VectorXf rewards;         // max_batch
+  Eigen::VectorXf next_values;     // max_batch, bootstrap value v of each sample
+  std::vector<std::uint8_t> done;  // max_batch
+  int size = 0;                    // samples filled
 };
 
 class ReplayMemory {
@@ -35,9 +39,20 @@ class ReplayMemory {
   // Slot the next push writes (the oldest transition once full).
   int next_index() const { return next_; }
 
-  // Stores a transition, overwriting the oldest when full.
-  void push(std::span<const float> obs, int action, float reward, std::span<const float> next_obs,
-            std::span<const std::uint8_t> next_mask, bool done);
+  // Stores a transition, overwriting the oldest when full; returns its slot. Its bootstrap
+  // value is 0 until set_next_value().
+  int push(std::span<const float> obs, int action, float reward, std::span<const float> next_obs,
+           std::span<const std::uint8_t> next_mask, bool done);
+  void set_next_value(int slot, float value) { next_values_[slot] = value; }
+  // s' and mask(s') of a slot.
+  std::span<const float> next_obs_at(int slot) const {
+    return {next_obs_.col(slot).data(), static_cast<std::size_t>(obs_size_)};
+  }
+  std::span<const std::uint8_t> next_mask_at(int slot) const {
+    return {next_masks_.data() + static_cast<std::ptrdiff_t>(slot) * num_actions_,
+            static_cast<std::size_t>(num_actions_)};
+  }
+  bool done_at(int slot) const { return done_[slot] != 0; }
 
   // n indices uniform with replacement over the stored transitions (n draws of rng), gathered
   // into `out`. Requires size() > 0 and n <= out's max batch.
@@ -50,8 +65,16 @@ class ReplayMemory {
   Eigen::MatrixXf& next_obs() { return next_obs_; }
   std::vector<int>& actions() { return actions_; }
   Eigen::VectorXf& rewards() { return rewards_; }
+  Eigen::VectorXf& next_values() { return next_values_; }
   std::vector<std::uint8_t>& done() { return done_; }
   std::vector<std::uint8_t>& next_masks() { return next_masks_; }
+  const Eigen::MatrixXf& obs() const { return obs_; }
+  const Eigen::MatrixXf& next_obs() const { return next_obs_; }
+  const std::vector<int>& actions() const { return actions_; }
+  const Eigen::VectorXf& rewards() const { return rewards_; }
+  const Eigen::VectorXf& next_values() const { return next_values_; }
+  const std::vector<std::uint8_t>& done() const { return done_; }
+  const std::vector<std::uint8_t>& next_masks() const { return next_masks_; }
   // Restores the ring position after the storage was filled from a checkpoint.
   void set_position(int size, int next);
 
@@ -62,6 +85,7 @@ class ReplayMemory {
   Eigen::MatrixXf obs_, next_obs_;
   std::vector<int> actions_;
   Eigen::VectorXf rewards_;
+  Eigen::VectorXf next_values_;
   std::vector<std::uint8_t> done_;
   std::vector<std::uint8_t> next_masks_;
 };

@@ -44,7 +44,8 @@ struct TrajectoryGraph {
 
 // Builds the graph of scenario `graph_seed` (the run's seed; the generator uses the
 // Stream::kGraph stream derived from it). Points: b at the centre, the others uniform in the
-// area with min_separation_m (rejection sampling, bounded attempts). Links: each point to its
+// area with min_separation_m and within max_speed_mps * slot_s of an earlier point (of b for
+// the first num_uavs) (rejection sampling, bounded attempts). Links: each point to its
 // neighbours_per_point nearest points within max_speed_mps * slot_s and max_degree, then
 // shortest feasible links joining components until connected (Kruskal-like), then b is
 // given at least num_uavs links. Retries with new draws a bounded number of times; throws

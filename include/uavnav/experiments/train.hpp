@@ -1,0 +1,85 @@
+// Training and evaluating the agents on the UAV environment (`uavnav train`, `uavnav
+// evaluate`): composes env::UavGame with rl::DqnAgent / rl::Trainer, writes the model
+// directory, checkpoints and resumes. docs/parts/rl.md describes the directory and files.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+#include "uavnav/env/policy.hpp"
+#include "uavnav/experiments/simulate.hpp"
+#include "uavnav/rl/model_file.hpp"
+
+namespace uavnav::env {
+class UavGame;
+}
+
+namespace uavnav::experiments {
+
+// Files of a model directory.
+inline constexpr const char* kModelFile = "model.uavnav";            // theta, for testing
+inline constexpr const char* kCheckpointFile = "checkpoint.uavnav";  // to resume training
+inline constexpr const char* kConfigFile = "config.toml";            // the full config used
+inline constexpr const char* kTrainingCsv = "training.csv";          // one row per episode
+inline constexpr const char* kTimingJson = "timing.json";  // wall-clock (not reproducible)
+
+struct TrainOptions {
+  std::string algo = "dqn-replay";  // "dqn-replay" | "dqn"
+  Config config;                    // agent.train_episodes is set to the episode budget
+  int episodes = 0;                 // 0: config.agent.train_episodes
+  std::uint64_t seed = 1;           // scenario graph, network init and all training streams
+  std::string out_dir;
+  bool resume = false;          // continue from out_dir/checkpoint.uavnav when present
+  int checkpoint_every = 25;    // episodes between checkpoints (and at the end)
+  int stop_after = -1;          // stop after this many episodes in this call (tests)
+  std::ostream* log = nullptr;  // progress; nullptr: silent
+  bool progress_bar = false;    // a bar redrawn in place (a terminal), else plain lines
+};
+
+struct TrainResult {
+  int episodes_done = 0;        // in total, resumed ones included
+  bool finished = false;        // reached the episode budget; model.uavnav written
+  int resumed_from = -1;        // episode the run resumed at, or -1
+  double wall_s = 0.0;          // this call
+  std::vector<double> returns;  // per episode, all episodes so far
+};
+
+// Algorithm 1, step 2. Writes out_dir/{config.toml, training.csv, checkpoint.uavnav,
+// model.uavnav, timing.json}. Throws ConfigError / InputError.
+TrainResult train(const TrainOptions& options);
+
+// The observation and action layout of `game` as stored in a model (plus a fingerprint of the
+// trajectory graph), and the check that a model fits a game (InputError naming both).
+nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed);
+void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
+                      const std::string& source);
+
+// The model file of a model directory (DIR/model.uavnav), or the path itself if a file.
+std::string model_file_path(const std::string& dir_or_file);
+// True when `spec` names a model directory or file (for make_policy).
+bool is_model_spec(const std::string& spec);
+
+// A trained model acting greedily on Q (Alg. 1, step 3), checked against `game`.
+std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
+                                               const env::UavGame& game);
+
+// `uavnav evaluate`: the model's own scenario (its config and training seed's graph), test
+// episodes derive_seed(seed, Stream::kTestEpisode, k), disjoint from training's
+// Stream::kTrainEpisode ones. report.seed is the test seed.
+struct EvaluateReport {
+  SimulateReport report;
+  std::string model;  // the model file
+  std::string algo;
+  std::uint64_t train_seed = 0;
+  std::int64_t train_episodes = 0;
+};
+EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed);
+std::string evaluate_report_json(const EvaluateReport& report);
+std::string evaluate_report_table(const EvaluateReport& report);
+
+}  // namespace uavnav::experiments

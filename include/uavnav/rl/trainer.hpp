@@ -1,0 +1,49 @@
+// Algorithm 1, step 2, over any env::Game: one training episode at a time, so that callers
+// can log, checkpoint and resume between episodes. Every random draw of episode e comes from
+// streams derived from (seed, e): the environment from Stream::kTrainEpisode, exploration from
+// Stream::kExploration, minibatch sampling from Stream::kReplay. A run resumed at an episode
+// boundary therefore continues exactly as an uninterrupted one.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "uavnav/env/game.hpp"
+#include "uavnav/rl/dqn.hpp"
+
+namespace uavnav::rl {
+
+struct EpisodeStats {
+  int episode = 0;
+  double episode_return = 0.0;  // undiscounted sum of rewards
+  double epsilon = 0.0;
+  double mean_loss = 0.0;  // over the updates of the episode (0 if none)
+  int updates = 0;
+  int steps = 0;
+};
+
+class Trainer {
+ public:
+  Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed);
+
+  // Plays training episode `episode` with epsilon_at(config, episode), learning as it goes.
+  EpisodeStats run_episode(int episode);
+  // The state of the episode just played (for environment-specific metrics).
+  const env::State& state() const { return *state_; }
+
+ private:
+  const env::Game& game_;
+  DqnAgent& agent_;
+  std::uint64_t seed_;
+  std::unique_ptr<env::State> state_;
+  std::vector<float> obs_, next_obs_;
+  std::vector<std::uint8_t> mask_, next_mask_;
+};
+
+// Average undiscounted return of the greedy policy of `agent` over `episodes` episodes of
+// `game` seeded derive_seed(seed, stream, k).
+double greedy_return(const env::Game& game, DqnAgent& agent, int episodes, std::uint64_t seed,
+                     Stream stream);
+
+}  // namespace uavnav::rl

@@ -1,0 +1,383 @@
+#include "uavnav/rl/model_file.hpp"
+
+#include <bit>
+#include <cstring>
+#include <limits>
+
+#include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/error.hpp"
+
+namespace uavnav::rl {
+
+static_assert(std::endian::native == std::endian::little,
+              "the model format is little-endian; add byte swapping for this host");
+
+namespace {
+
+constexpr std::size_t kFixedHeader = 24;  // magic, version, H, N
+constexpr std::size_t kChecksumSize = 8;
+
+template <typename T>
+void append_raw(std::string& out, const T& value) {
+  char buf[sizeof(T)];
+  std::memcpy(buf, &value, sizeof(T));
+  out.append(buf, sizeof(T));
+}
+
+template <typename T>
+T read_raw(const std::string& bytes, std::size_t offset) {
+  T value;
+  std::memcpy(&value, bytes.data() + offset, sizeof(T));
+  return value;
+}
+
+std::size_t type_size(const std::string& type) {
+  if (type == "f32" || type == "i32") return 4;
+  if (type == "u8") return 1;
+  return 0;
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) {
+    h ^= static_cast<std::uint8_t>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+void ModelFileWriter::add_f32(const std::string& name, std::span<const float> values) {
+  blocks_.push_back({{"name", name}, {"type", "f32"}, {"count", values.size()}});
+  payload_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+}
+
+void ModelFileWriter::add_i32(const std::string& name, std::span<const std::int32_t> values) {
+  blocks_.push_back({{"name", name}, {"type", "i32"}, {"count", values.size()}});
+  payload_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+}
+
+void ModelFileWriter::add_u8(const std::string& name, std::span<const std::uint8_t> values) {
+  blocks_.push_back({{"name", name}, {"type", "u8"}, {"count", values.size()}});
+  payload_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
+}
+
+std::string ModelFileWriter::bytes() const {
+  nlohmann::json header = header_;
+  header["blocks"] = blocks_;
+  const std::string text = header.dump(1);
+  std::string out(kModelMagic);
+  append_raw(out, kModelFormatVersion);
+  append_raw(out, static_cast<std::uint32_t>(text.size()));
+  append_raw(out, static_cast<std::uint64_t>(payload_.size()));
+  out += text;
+  out += payload_;
+  append_raw(out, fnv1a64(out));
+  return out;
+}
+
+void ModelFileWriter::write(const std::string& path) const { write_file_atomic(path, bytes()); }
+
+void ModelFileReader::fail(const std::string& what) const {
+  throw InputError("model file '" + source_ + "': " + what);
+}
+
+ModelFileReader ModelFileReader::open(const std::string& path) {
+  return ModelFileReader(read_file(path), path);
+}
+
+ModelFileReader::ModelFileReader(std::string bytes, std::string source)
+    : bytes_(std::move(bytes)), source_(std::move(source)) {
+  const std::size_t size = bytes_.size();
+  if (size < kFixedHeader + kChecksumSize) {
+    fail("too short (" + std::to_string(size) + " bytes): not a uavnav model, or truncated");
+  }
+  if (std::string_view(bytes_).substr(0, kModelMagic.size()) != kModelMagic) {
+    fail("bad magic: not a uavnav model file");
+  }
+  const auto version = read_raw<std::uint32_t>(bytes_, 8);
+  if (version != kModelFormatVersion) {
+    fail("format version " + std::to_string(version) + ", this build reads version " +
+         std::to_string(kModelFormatVersion));
+  }
+  const auto header_len = read_raw<std::uint32_t>(bytes_, 12);
+  const auto payload_len = read_raw<std::uint64_t>(bytes_, 16);
+  if (payload_len > size || header_len > size ||
+      kFixedHeader + header_len + payload_len + kChecksumSize != size) {
+    fail("truncated or extended: " + std::to_string(size) + " bytes, the header says " +
+         std::to_string(kFixedHeader + static_cast<std::uint64_t>(header_len) + payload_len +
+                        kChecksumSize));
+  }
+  const std::size_t body = size - kChecksumSize;
+  if (fnv1a64(std::string_view(bytes_).substr(0, body)) != read_raw<std::uint64_t>(bytes_, body)) {
+    fail("checksum mismatch: the file is corrupt");
+  }
+  try {
+    header_ = nlohmann::json::parse(bytes_.substr(kFixedHeader, header_len));
+  } catch (const nlohmann::json::exception& e) {
+    fail(std::string("bad header JSON: ") + e.what());
+  }
+  if (!header_.is_object() || !header_.contains("blocks") || !header_["blocks"].is_array()) {
+    fail("header has no block list");
+  }
+  std::size_t offset = kFixedHeader + header_len;
+  for (const auto& b : header_["blocks"]) {
+    if (!b.is_object() || !b.contains("name") || !b["name"].is_string() || !b.contains("type") ||
+        !b["type"].is_string() || !b.contains("count") || !b["count"].is_number_unsigned()) {
+      fail("malformed block entry in the header");
+    }
+    BlockRef ref{b["type"].get<std::string>(), b["count"].get<std::int64_t>(), offset};
+    const std::size_t elem = type_size(ref.type);
+    if (elem == 0) fail("block '" + b["name"].get<std::string>() + "' has unknown type");
+    const std::uint64_t len = static_cast<std::uint64_t>(ref.count) * elem;
+    if (ref.count < 0 || len > body - offset) fail("blocks overrun the payload");
+    offset += len;
+    blocks_.emplace_back(b["name"].get<std::string>(), ref);
+  }
+  if (offset != body) fail("blocks do not fill the payload");
+}
+
+bool ModelFileReader::has_block(const std::string& name) const {
+  for (const auto& [n, ref] : blocks_) {
+    if (n == name) return true;
+  }
+  return false;
+}
+
+const ModelFileReader::BlockRef& ModelFileReader::block(const std::string& name,
+                                                        const std::string& type,
+                                                        std::int64_t expected_count) const {
+  for (const auto& [n, ref] : blocks_) {
+    if (n != name) continue;
+    if (ref.type != type) fail("block '" + name + "' is " + ref.type + ", expected " + type);
+    if (expected_count >= 0 && ref.count != expected_count) {
+      fail("block '" + name + "' has " + std::to_string(ref.count) + " values, expected " +
+           std::to_string(expected_count));
+    }
+    return ref;
+  }
+  fail("missing block '" + name + "'");
+}
+
+std::vector<float> ModelFileReader::f32(const std::string& name, std::int64_t count) const {
+  const auto& ref = block(name, "f32", count);
+  std::vector<float> out(static_cast<std::size_t>(ref.count));
+  std::memcpy(out.data(), bytes_.data() + ref.offset, out.size() * sizeof(float));
+  return out;
+}
+
+std::vector<std::int32_t> ModelFileReader::i32(const std::string& name, std::int64_t count) const {
+  const auto& ref = block(name, "i32", count);
+  std::vector<std::int32_t> out(static_cast<std::size_t>(ref.count));
+  std::memcpy(out.data(), bytes_.data() + ref.offset, out.size() * sizeof(std::int32_t));
+  return out;
+}
+
+std::vector<std::uint8_t> ModelFileReader::u8(const std::string& name, std::int64_t count) const {
+  const auto& ref = block(name, "u8", count);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(ref.count));
+  std::memcpy(out.data(), bytes_.data() + ref.offset, out.size());
+  return out;
+}
+
+std::int64_t ModelFileReader::get_int(const std::string& key) const {
+  if (!header_.contains(key) || !header_[key].is_number_integer()) {
+    fail("header field '" + key + "' missing or not an integer");
+  }
+  return header_[key].get<std::int64_t>();
+}
+
+std::uint64_t ModelFileReader::get_uint(const std::string& key) const {
+  if (!header_.contains(key) || !header_[key].is_number_unsigned()) {
+    fail("header field '" + key + "' missing or not an unsigned integer");
+  }
+  return header_[key].get<std::uint64_t>();
+}
+
+std::string ModelFileReader::get_string(const std::string& key) const {
+  if (!header_.contains(key) || !header_[key].is_string()) {
+    fail("header field '" + key + "' missing or not a string");
+  }
+  return header_[key].get<std::string>();
+}
+
+namespace {
+
+nlohmann::json meta_header(const ModelMeta& meta, const std::string& kind) {
+  return {{"format", "uavnav-dqn"},
+          {"format_version", kModelFormatVersion},
+          {"kind", kind},
+          {"algo", meta.algo},
+          {"network",
+           {{"layer_sizes", meta.layer_sizes},
+            {"hidden_activation", "relu"},
+            {"output_activation", "linear"},
+            {"dtype", "f32"},
+            {"parameter_order", "per layer l: W_l (out x in, column-major), then b_l"}}},
+          {"observation_size", meta.layer_sizes.front()},
+          {"num_actions", meta.layer_sizes.back()},
+          {"layout", meta.layout},
+          {"seed", meta.seed},
+          {"episodes", meta.episodes},
+          {"config_toml", meta.config_toml}};
+}
+
+ModelMeta read_meta(const ModelFileReader& r, const std::string& kind) {
+  if (r.get_string("format") != "uavnav-dqn") r.fail("not a uavnav-dqn file");
+  if (r.get_string("kind") != kind) {
+    r.fail("is a " + r.get_string("kind") + " file, expected a " + kind);
+  }
+  ModelMeta meta;
+  meta.algo = r.get_string("algo");
+  (void)parse_algo(meta.algo);
+  const auto& h = r.header();
+  const auto& net = h.contains("network") ? h["network"] : nlohmann::json();
+  if (!net.is_object() || !net.contains("layer_sizes") || !net["layer_sizes"].is_array()) {
+    r.fail("header has no network.layer_sizes");
+  }
+  for (const auto& s : net["layer_sizes"]) {
+    if (!s.is_number_unsigned() || s.get<std::int64_t>() < 1 || s.get<std::int64_t>() > 65536) {
+      r.fail("bad network.layer_sizes");
+    }
+    meta.layer_sizes.push_back(s.get<int>());
+  }
+  if (meta.layer_sizes.size() < 2) r.fail("network.layer_sizes needs at least 2 entries");
+  if (r.get_int("observation_size") != meta.layer_sizes.front() ||
+      r.get_int("num_actions") != meta.layer_sizes.back()) {
+    r.fail("observation_size / num_actions disagree with network.layer_sizes");
+  }
+  meta.layout = h.contains("layout") ? h["layout"] : nlohmann::json::object();
+  meta.config_toml = r.get_string("config_toml");
+  meta.seed = r.get_uint("seed");
+  meta.episodes = r.get_int("episodes");
+  return meta;
+}
+
+std::span<const float> as_span(const Eigen::VectorXf& v) {
+  return {v.data(), static_cast<std::size_t>(v.size())};
+}
+std::span<const float> as_span(const Eigen::MatrixXf& m) {
+  return {m.data(), static_cast<std::size_t>(m.size())};
+}
+
+template <typename Dst>
+void copy_into(const std::vector<float>& src, Dst& dst) {
+  std::memcpy(dst.data(), src.data(), src.size() * sizeof(float));
+}
+
+}  // namespace
+
+void save_model(const std::string& path, const Mlp& net, const ModelMeta& meta) {
+  ModelFileWriter w(meta_header(meta, "model"));
+  w.add_f32("theta", as_span(net.params()));
+  w.write(path);
+}
+
+LoadedModel load_model(const std::string& path) {
+  const ModelFileReader r = ModelFileReader::open(path);
+  ModelMeta meta = read_meta(r, "model");
+  Mlp net(meta.layer_sizes);
+  copy_into(r.f32("theta", net.num_params()), net.params());
+  return {std::move(meta), std::move(net)};
+}
+
+void save_checkpoint(const std::string& path, const DqnAgent& agent, const ModelMeta& meta,
+                     std::int64_t next_episode, const std::string& extra) {
+  nlohmann::json h = meta_header(meta, "checkpoint");
+  const auto& opt = agent.optimizer().state();
+  const auto& mem = agent.memory();
+  h["next_episode"] = next_episode;
+  h["env_steps"] = agent.env_steps();
+  h["updates"] = agent.updates();
+  h["optimizer_steps"] = opt.steps;
+  h["replay"] = {{"capacity", mem.capacity()}, {"size", mem.size()}, {"next", mem.next_index()}};
+  h["extra"] = extra;
+  ModelFileWriter w(std::move(h));
+  w.add_f32("theta", as_span(agent.online().params()));
+  w.add_f32("theta_target", as_span(agent.target().params()));
+  w.add_f32("optimizer_m", as_span(opt.m));
+  w.add_f32("optimizer_v", as_span(opt.v));
+  w.add_f32("replay_obs", as_span(mem.obs()));
+  w.add_f32("replay_next_obs", as_span(mem.next_obs()));
+  const std::vector<std::int32_t> actions(mem.actions().begin(), mem.actions().end());
+  w.add_i32("replay_actions", actions);
+  w.add_f32("replay_rewards", as_span(mem.rewards()));
+  w.add_f32("replay_next_values", as_span(mem.next_values()));
+  w.add_u8("replay_done", mem.done());
+  w.add_u8("replay_next_masks", mem.next_masks());
+  w.write(path);
+}
+
+CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
+  const ModelFileReader r = ModelFileReader::open(path);
+  CheckpointInfo info{read_meta(r, "checkpoint"), r.get_int("next_episode"), ""};
+  if (info.meta.algo != algo_name(agent.algo())) {
+    r.fail("checkpoint of algo '" + info.meta.algo + "', this run is '" + algo_name(agent.algo()) +
+           "'");
+  }
+  if (info.meta.layer_sizes != agent.online().layer_sizes()) {
+    r.fail("checkpoint network shape differs from this run's");
+  }
+  const auto& h = r.header();
+  if (!h.contains("replay") || !h["replay"].is_object()) r.fail("no replay section");
+  auto& mem = agent.memory();
+  const auto& rep = h["replay"];
+  if (rep.value("capacity", -1) != mem.capacity()) {
+    r.fail("checkpoint replay capacity differs from this run's");
+  }
+  const auto n = agent.online().num_params();
+  const std::int64_t cap = mem.capacity();
+  const std::int64_t obs = mem.obs_size();
+  // Read everything first, so that a bad file leaves the agent untouched.
+  const auto theta = r.f32("theta", n);
+  const auto theta_target = r.f32("theta_target", n);
+  auto& opt = agent.optimizer().state();
+  const auto m = r.f32("optimizer_m", opt.m.size());
+  const auto v = r.f32("optimizer_v", opt.v.size());
+  const auto rs_obs = r.f32("replay_obs", obs * cap);
+  const auto rs_next = r.f32("replay_next_obs", obs * cap);
+  const auto rs_actions = r.i32("replay_actions", cap);
+  const auto rs_rewards = r.f32("replay_rewards", cap);
+  const auto rs_values = r.f32("replay_next_values", cap);
+  const auto rs_done = r.u8("replay_done", cap);
+  const auto rs_masks = r.u8("replay_next_masks", cap * mem.num_actions());
+  const int size = rep.value("size", -1);
+  const int next = rep.value("next", -1);
+  if (size < 0 || size > cap || next < 0 || next >= cap) r.fail("bad replay position");
+  for (const auto a : rs_actions) {
+    if (a < 0 || a >= mem.num_actions()) r.fail("replay action out of range");
+  }
+  const std::int64_t opt_steps = r.get_int("optimizer_steps");
+  const std::int64_t env_steps = r.get_int("env_steps");
+  const std::int64_t updates = r.get_int("updates");
+  if (opt_steps < 0 || env_steps < 0 || updates < 0 || info.next_episode < 0) {
+    r.fail("negative counters");
+  }
+  if (h.contains("extra") && h["extra"].is_string()) info.extra = h["extra"].get<std::string>();
+
+  copy_into(theta, agent.online().params());
+  copy_into(theta_target, agent.target().params());
+  copy_into(m, opt.m);
+  copy_into(v, opt.v);
+  opt.steps = opt_steps;
+  opt.beta1_pow = 1.0;
+  opt.beta2_pow = 1.0;
+  for (std::int64_t t = 0; t < opt_steps && agent.optimizer().kind() == OptimizerKind::kAdam;
+       ++t) {  // the same products as Optimizer::step, so the same bits
+    opt.beta1_pow *= Optimizer::kBeta1;
+    opt.beta2_pow *= Optimizer::kBeta2;
+  }
+  copy_into(rs_obs, mem.obs());
+  copy_into(rs_next, mem.next_obs());
+  std::copy(rs_actions.begin(), rs_actions.end(), mem.actions().begin());
+  copy_into(rs_rewards, mem.rewards());
+  copy_into(rs_values, mem.next_values());
+  mem.done() = rs_done;
+  mem.next_masks() = rs_masks;
+  mem.set_position(size, next);
+  agent.set_counters(env_steps, updates);
+  return info;
+}
+
+}  // namespace uavnav::rl

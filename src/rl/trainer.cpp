@@ -1,0 +1,70 @@
+#include "uavnav/rl/trainer.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace uavnav::rl {
+
+Trainer::Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed)
+    : game_(game),
+      agent_(agent),
+      seed_(seed),
+      state_(game.new_initial_state(derive_seed(seed, Stream::kTrainEpisode, 0))),
+      obs_(game.observation_size()),
+      next_obs_(game.observation_size()),
+      mask_(game.num_distinct_actions()),
+      next_mask_(game.num_distinct_actions()) {}
+
+EpisodeStats Trainer::run_episode(int episode) {
+  const auto e = static_cast<std::uint64_t>(episode);
+  Rng explore(derive_seed(seed_, Stream::kExploration, e));
+  Rng replay(derive_seed(seed_, Stream::kReplay, e));
+  EpisodeStats stats;
+  stats.episode = episode;
+  stats.epsilon = epsilon_at(agent_.config(), episode);
+  game_.reset(*state_, derive_seed(seed_, Stream::kTrainEpisode, e));
+  state_->observation(obs_);
+  state_->legal_actions_mask(mask_);
+  double loss_sum = 0.0;
+  while (!state_->is_terminal()) {
+    const int a = agent_.select_action(obs_, mask_, stats.epsilon, explore);  // line 8
+    const double r = state_->apply_action(a);                                 // line 9
+    const bool done = state_->is_terminal();
+    state_->observation(next_obs_);
+    if (done) {
+      std::fill(next_mask_.begin(), next_mask_.end(), 0);
+    } else {
+      state_->legal_actions_mask(next_mask_);
+    }
+    double loss = 0.0;
+    if (agent_.observe(obs_, a, r, next_obs_, next_mask_, done, replay, &loss)) {  // 10-14
+      loss_sum += loss;
+      ++stats.updates;
+    }
+    stats.episode_return += r;
+    ++stats.steps;
+    std::swap(obs_, next_obs_);
+    std::swap(mask_, next_mask_);
+  }
+  stats.mean_loss = stats.updates > 0 ? loss_sum / stats.updates : 0.0;
+  return stats;
+}
+
+double greedy_return(const env::Game& game, DqnAgent& agent, int episodes, std::uint64_t seed,
+                     Stream stream) {
+  auto state = game.new_initial_state(derive_seed(seed, stream, 0));
+  std::vector<float> obs(game.observation_size());
+  std::vector<std::uint8_t> mask(game.num_distinct_actions());
+  double total = 0.0;
+  for (int k = 0; k < episodes; ++k) {
+    game.reset(*state, derive_seed(seed, stream, static_cast<std::uint64_t>(k)));
+    while (!state->is_terminal()) {
+      state->observation(obs);
+      state->legal_actions_mask(mask);
+      total += state->apply_action(agent.greedy_action(obs, mask));
+    }
+  }
+  return total / episodes;
+}
+
+}  // namespace uavnav::rl

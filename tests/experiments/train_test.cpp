@@ -1,0 +1,183 @@
+// `uavnav train` / `evaluate` on a small real scenario: reproducible directories, exact
+// resume, model policies in simulate, and refusals of bad or mismatched models.
+#include "uavnav/experiments/train.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/config_io.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/simulate.hpp"
+
+namespace uavnav::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("uavnav_train_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// A small scenario that trains in well under a second.
+Config small_config() {
+  Config c;
+  c.scenario.num_points = 6;
+  c.scenario.horizon_slots = 20;
+  c.agent.learn_start_steps = 32;
+  c.agent.epsilon_decay_episodes = 6;
+  return c;
+}
+
+TrainOptions options(const fs::path& dir, const std::string& algo, int episodes) {
+  TrainOptions o;
+  o.algo = algo;
+  o.config = small_config();
+  o.episodes = episodes;
+  o.seed = 3;
+  o.out_dir = dir.string();
+  o.checkpoint_every = 2;
+  return o;
+}
+
+std::string slurp(const fs::path& p) { return read_file(p.string()); }
+
+TEST(Train, SameSeedGivesByteIdenticalDirectories) {
+  for (const std::string algo : {"dqn-replay", "dqn"}) {
+    const auto a = temp_dir("same_a_" + algo), b = temp_dir("same_b_" + algo);
+    const TrainResult ra = train(options(a, algo, 5));
+    train(options(b, algo, 5));
+    EXPECT_TRUE(ra.finished);
+    EXPECT_EQ(ra.episodes_done, 5);
+    for (const char* f : {kModelFile, kTrainingCsv, kConfigFile, kCheckpointFile}) {
+      EXPECT_EQ(slurp(a / f), slurp(b / f)) << algo << " " << f;
+    }
+    EXPECT_TRUE(fs::exists(a / kTimingJson));
+    const std::string csv = slurp(a / kTrainingCsv);
+    EXPECT_EQ(csv.rfind("episode,return,mean_aoi,mean_ee,epsilon,mean_loss\n", 0), 0u);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
+    // The config written is the one used, budget included.
+    EXPECT_EQ(config_from_toml(slurp(a / kConfigFile)).agent.train_episodes, 5);
+  }
+}
+
+TEST(Train, ResumedRunEndsWithTheSameModel) {
+  for (const std::string algo : {"dqn-replay", "dqn"}) {
+    const auto whole = temp_dir("whole_" + algo), parts = temp_dir("parts_" + algo);
+    train(options(whole, algo, 7));
+    TrainOptions first = options(parts, algo, 7);
+    first.stop_after = 3;  // "interrupted" after episode 3: last checkpoint at 3
+    const TrainResult r1 = train(first);
+    EXPECT_FALSE(r1.finished);
+    EXPECT_FALSE(fs::exists(parts / kModelFile));
+    TrainOptions second = options(parts, algo, 7);
+    second.resume = true;
+    const TrainResult r2 = train(second);
+    EXPECT_EQ(r2.resumed_from, 3);
+    EXPECT_TRUE(r2.finished);
+    EXPECT_EQ(slurp(whole / kModelFile), slurp(parts / kModelFile)) << algo;
+    EXPECT_EQ(slurp(whole / kTrainingCsv), slurp(parts / kTrainingCsv)) << algo;
+    // Resuming with another configuration or seed is refused.
+    TrainOptions other = options(parts, algo, 9);
+    other.resume = true;
+    other.config.agent.gamma = 0.5;
+    EXPECT_THROW(train(other), ConfigError);
+    other = options(parts, algo, 9);
+    other.resume = true;
+    other.seed = 4;
+    EXPECT_THROW(train(other), ConfigError);
+  }
+}
+
+TEST(Train, ModelPolicyAndEvaluation) {
+  const auto dir = temp_dir("policy");
+  train(options(dir, "dqn-replay", 3));
+  const env::UavGame game(small_config(), 3);
+  auto policy = make_policy(dir.string(), game);
+  EXPECT_EQ(policy->name(), "dqn-replay");
+  const auto episodes = run_episodes(game, *policy, 3, 5);
+  EXPECT_EQ(episodes.size(), 3u);
+  const EvaluateReport r = evaluate(dir.string(), 4, 9);
+  EXPECT_EQ(r.report.episodes, 4);
+  EXPECT_EQ(r.train_seed, 3u);
+  EXPECT_EQ(r.report.metrics.front().name, "cumulative_reward");
+  EXPECT_EQ(r.report.metrics.front().value.n, 4);
+  const auto j = nlohmann::json::parse(evaluate_report_json(r));
+  EXPECT_EQ(j["command"], "evaluate");
+  EXPECT_TRUE(j["metrics"].contains("cumulative_reward"));
+  // Evaluation is deterministic and the test seed matters.
+  const EvaluateReport again = evaluate(dir.string(), 4, 9);
+  EXPECT_EQ(evaluate_report_json(again), evaluate_report_json(r));
+  // Another scenario shape, or another graph, is refused.
+  Config bigger = small_config();
+  bigger.scenario.num_points = 7;
+  EXPECT_THROW(make_policy(dir.string(), env::UavGame(bigger, 3)), InputError);
+  Config paper = small_config();
+  paper.mdp.observation = "paper";
+  EXPECT_THROW(make_policy(dir.string(), env::UavGame(paper, 3)), InputError);
+  EXPECT_THROW(make_policy(dir.string(), env::UavGame(small_config(), 4)), InputError);
+}
+
+struct CliResult {
+  int status = -1;
+  std::string out;
+};
+
+CliResult run_cli(const std::string& args) {
+  const std::string command = std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1";
+  CliResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) {
+    result.out.append(buffer.data(), n);
+  }
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+TEST(TrainCli, TrainEvaluateSimulateAndRefusals) {
+  const auto dir = temp_dir("cli");
+  const std::string d = dir.string();
+  const std::string small =
+      " --points 6 --set scenario.horizon_slots=20 --set agent.learn_start_steps=32";
+  const CliResult t = run_cli("train --algo dqn --episodes 3 --seed 2 --out " + d + small);
+  ASSERT_EQ(t.status, 0) << t.out;
+  EXPECT_NE(t.out.find("episode 3/3"), std::string::npos) << t.out;  // plain lines, no tty
+  const CliResult e = run_cli("evaluate --model " + d + " --episodes 5 --seed 4 --json");
+  ASSERT_EQ(e.status, 0) << e.out;
+  const auto j = nlohmann::json::parse(e.out);
+  EXPECT_EQ(j["algo"], "dqn");
+  EXPECT_EQ(j["metrics"]["cumulative_reward"]["n"], 5);
+  const CliResult s = run_cli("simulate --policy " + d + " --episodes 2 --seed 2" + small);
+  EXPECT_EQ(s.status, 0) << s.out;
+  const CliResult wrong = run_cli("simulate --policy " + d + " --episodes 2 --seed 2 --points 7");
+  EXPECT_EQ(wrong.status, 2) << wrong.out;
+  EXPECT_NE(wrong.out.find("was trained for"), std::string::npos) << wrong.out;
+  // A corrupt model: exit status 2 and a clear message, no crash.
+  std::string bytes = read_file((dir / kModelFile).string());
+  bytes[bytes.size() / 2] ^= 0x10;
+  write_file_atomic((dir / kModelFile).string(), bytes);
+  const CliResult bad = run_cli("evaluate --model " + d);
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("checksum"), std::string::npos) << bad.out;
+  write_file_atomic((dir / kModelFile).string(), bytes.substr(0, 100));
+  const CliResult cut = run_cli("evaluate --model " + d);
+  EXPECT_EQ(cut.status, 2) << cut.out;
+  EXPECT_NE(cut.out.find("truncated"), std::string::npos) << cut.out;
+  EXPECT_EQ(run_cli("train --algo ppo --out " + d).status, 2);
+}
+
+}  // namespace
+}  // namespace uavnav::experiments

@@ -1,0 +1,73 @@
+// Replay memory M: ring order, capacity, uniform sampling.
+#include "uavnav/rl/replay.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace uavnav::rl {
+namespace {
+
+void push_n(ReplayMemory& m, int first, int count) {
+  std::vector<float> s(2), s2(2);
+  std::vector<std::uint8_t> mask(3, 1);
+  for (int k = first; k < first + count; ++k) {
+    s = {static_cast<float>(k), 0.5f};
+    s2 = {static_cast<float>(k + 1), 0.25f};
+    m.push(s, k % 3, static_cast<float>(k), s2, mask, k % 2 == 0);
+  }
+}
+
+TEST(Replay, RingOverwritesTheOldest) {
+  ReplayMemory m(4, 2, 3);
+  EXPECT_EQ(m.size(), 0);
+  push_n(m, 0, 3);
+  EXPECT_EQ(m.size(), 3);
+  EXPECT_EQ(m.next_index(), 3);
+  push_n(m, 3, 3);  // 4 and 5 overwrite slots 0 and 1
+  EXPECT_EQ(m.size(), 4);
+  EXPECT_EQ(m.next_index(), 2);
+  EXPECT_EQ(m.rewards()[0], 4.0f);
+  EXPECT_EQ(m.rewards()[1], 5.0f);
+  EXPECT_EQ(m.rewards()[2], 2.0f);
+  EXPECT_EQ(m.obs()(0, 1), 5.0f);
+  EXPECT_EQ(m.next_obs()(0, 1), 6.0f);
+  EXPECT_EQ(m.actions()[1], 2);
+  EXPECT_FALSE(m.done_at(1));
+  EXPECT_TRUE(m.done_at(0));
+}
+
+TEST(Replay, SamplingIsUniformWithReplacement) {
+  ReplayMemory m(200, 2, 3);
+  push_n(m, 0, 4);  // only 4 stored: samples come from those
+  Batch b(2, 32);
+  Rng rng(1);
+  std::vector<int> counts(4, 0);
+  for (int rep = 0; rep < 500; ++rep) {
+    m.sample(rng, 32, b);
+    ASSERT_EQ(b.size, 32);
+    for (int j = 0; j < 32; ++j) {
+      const int k = static_cast<int>(b.rewards[j]);
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, 4);
+      ASSERT_EQ(b.obs(0, j), static_cast<float>(k));  // columns stay consistent
+      ASSERT_EQ(b.actions[j], k % 3);
+      ++counts[k];
+    }
+  }
+  for (int c : counts) EXPECT_NEAR(c, 4000, 250);  // 16000 draws over 4 slots
+}
+
+TEST(Replay, CapacityOneAlwaysGivesTheNewest) {
+  ReplayMemory m(1, 2, 3);
+  Batch b(2, 1);
+  Rng rng(2);
+  for (int k = 0; k < 5; ++k) {
+    push_n(m, k, 1);
+    m.sample(rng, 1, b);
+    EXPECT_EQ(b.rewards[0], static_cast<float>(k));
+  }
+}
+
+}  // namespace
+}  // namespace uavnav::rl
