@@ -76,6 +76,16 @@ std::string verdict(const MeanCi& gap) {
   return "**not supported**";
 }
 
+// Markdown table cells must not contain a bare '|' (as in "|P|").
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string pm(const MeanCi& v) { return fmt(v.mean) + " ± " + fmt(v.ci95_half_width, 2); }
 
 const SeriesPoint* find_point(const std::vector<SeriesPoint>& series, double axis,
@@ -116,7 +126,7 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
       md << "### " << label << "\n\n";
     }
     const auto paper_it = spec.paper_values.find(metric);
-    md << "| " << spec.axis_label << " |";
+    md << "| " << cell(spec.axis_label) << " |";
     for (const auto& a : spec.algorithms) {
       md << " " << a << " (ours) |";
       if (paper_it != spec.paper_values.end() && paper_it->second.count(a)) md << " " << a << " (paper) |";
@@ -157,7 +167,7 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
         const MeanCi gap = paired_gap(spec, jobs, results,
                                       static_cast<std::size_t>(vit - spec.values.begin()),
                                       metric, baseline);
-        md << "| " << baseline << " at " << spec.axis_label << " = " << where.substr(at + 1)
+        md << "| " << baseline << " at " << cell(spec.axis_label) << " = " << where.substr(at + 1)
            << " | " << (lower_is_better(metric) ? "−" : "+") << fmt(paper_gap, 3) << "% "
            << (lower_is_better(metric) ? "(lower)" : "(higher)") << " | "
            << (gap.n ? fmt(gap.mean, 3) + "% ± " + fmt(gap.ci95_half_width, 2) + "%" : "n/a")
@@ -405,9 +415,18 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
 #else
     const std::string script = "scripts/plot_results.py";
 #endif
-    const std::string probe = options.python + " -c 'import matplotlib' >/dev/null 2>&1";
-    if (std::system(probe.c_str()) == 0) {
-      const std::string cmd = options.python + " '" + script + "' '" + options.out_dir + "'";
+    // The first interpreter that has matplotlib: the user's python3, then Debian's, which
+    // scripts/bootstrap.sh provides with python3-matplotlib.
+    std::string python;
+    for (const std::string candidate : {options.python, std::string("/usr/bin/python3")}) {
+      const std::string probe = candidate + " -c 'import matplotlib' >/dev/null 2>&1";
+      if (std::system(probe.c_str()) == 0) {
+        python = candidate;
+        break;
+      }
+    }
+    if (!python.empty()) {
+      const std::string cmd = python + " '" + script + "' '" + options.out_dir + "'";
       if (std::system(cmd.c_str()) != 0) {
         figures_note = "the plotting script failed; rerun: " + cmd;
       }

@@ -1,4 +1,5 @@
 // The job of `uavnav reproduce`: one (experiment point, algorithm, seed).
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "uavnav/core/error.hpp"
@@ -6,6 +7,8 @@
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/reproduce.hpp"
 #include "uavnav/experiments/simulate.hpp"
+#include "uavnav/rl/dqn.hpp"
+#include "uavnav/rl/trainer.hpp"
 
 namespace uavnav::experiments {
 namespace {
@@ -47,6 +50,39 @@ nlohmann::json summary_json(const std::vector<env::EpisodeMetrics>& episodes) {
   return m;
 }
 
+// Test episodes behind each point of the training curve (the first ones of the test stream).
+constexpr int kCurveEpisodes = 5;
+constexpr int kCurvePoints = 10;
+
+// Algorithm 1, step 2 in memory: trains on job.train_episodes episodes and returns the
+// network acting greedily on Q (step 3), plus the test-return curve.
+std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec& job,
+                                         nlohmann::json* curve) {
+  AgentConfig agent_config = job.config.agent;
+  agent_config.train_episodes = job.train_episodes;
+  // A budget shorter than the exploration schedule (--quick) still ends exploiting: the
+  // schedule is compressed to 60% of the budget (docs/reproduce.md).
+  agent_config.epsilon_decay_episodes =
+      std::min(agent_config.epsilon_decay_episodes, std::max(1, job.train_episodes * 6 / 10));
+  rl::DqnAgent agent(rl::parse_algo(job.algorithm), agent_config, game.observation_size(),
+                     game.num_distinct_actions(), job.seed);
+  rl::Trainer trainer(game, agent, job.seed);
+  const int every = std::max(1, job.train_episodes / kCurvePoints);
+  *curve = nlohmann::json::array();
+  curve->push_back({{"episode", 0},
+                    {"test_return", rl::greedy_return(game, agent, kCurveEpisodes, job.seed,
+                                                      Stream::kTestEpisode)}});
+  for (int e = 0; e < job.train_episodes; ++e) {
+    trainer.run_episode(e);
+    if ((e + 1) % every == 0 || e + 1 == job.train_episodes) {
+      curve->push_back({{"episode", e + 1},
+                        {"test_return", rl::greedy_return(game, agent, kCurveEpisodes, job.seed,
+                                                          Stream::kTestEpisode)}});
+    }
+  }
+  return std::make_unique<rl::QPolicy>(agent.online(), job.algorithm);
+}
+
 }  // namespace
 
 nlohmann::json run_reproduction_job(const JobSpec& job) {
@@ -58,7 +94,10 @@ nlohmann::json run_reproduction_job(const JobSpec& job) {
   result["test_episodes"] = job.test_episodes;
   std::unique_ptr<env::Policy> policy;
   if (job.algorithm == "dqn-replay" || job.algorithm == "dqn") {
-    throw InputError("learning jobs are not wired yet");
+    nlohmann::json curve;
+    policy = train_agent(game, job, &curve);
+    result["train_episodes"] = job.train_episodes;
+    result["training_curve"] = std::move(curve);
   } else {
     policy = env::make_baseline_policy(job.algorithm, game);
   }
