@@ -7,11 +7,9 @@
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/rl/dqn.hpp"
-
-#ifndef UAVNAV_BENCH_OBS
-#define UAVNAV_BENCH_OBS 16
-#endif
 
 namespace {
 
@@ -21,6 +19,21 @@ using uavnav::rl::Algo;
 using uavnav::rl::DqnAgent;
 
 constexpr int kActions = 125;
+
+// Observation sizes: the paper's 4-part state of the default scenario (3 UAVs: 13), the
+// PyTorch anchor's 16, and our agents' default (rich observation + move features).
+int paper_obs() {
+  uavnav::Config c;
+  c.mdp.observation = "paper";
+  return uavnav::env::UavGame(c, 1).observation_size();
+}
+int agent_obs() {
+  const uavnav::Config c;
+  const uavnav::env::UavGame game(c, 1);
+  return uavnav::experiments::agent_observation_size(
+      game, uavnav::experiments::agent_view(c.agent).features);
+}
+int obs_size(int which) { return which == 0 ? paper_obs() : which == 1 ? 16 : agent_obs(); }
 
 // A memory full of random transitions; about 40% of the next-state actions valid.
 void fill(DqnAgent& agent, int obs_size) {
@@ -40,7 +53,8 @@ void fill(DqnAgent& agent, int obs_size) {
 void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
   AgentConfig config;
   config.optimizer = optimizer;
-  const int obs = UAVNAV_BENCH_OBS;
+  const int obs = obs_size(static_cast<int>(st.range(0)));
+  st.SetLabel("obs " + std::to_string(obs));
   DqnAgent agent(algo, config, obs, kActions, 1);
   fill(agent, obs);
   uavnav::rl::Batch batch(obs, agent.batch_size());
@@ -56,14 +70,16 @@ void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
 void BM_UpdateAdamBatch32(benchmark::State& st) { update_bench(st, "adam", Algo::kDqnReplay); }
 void BM_UpdateSgdBatch32(benchmark::State& st) { update_bench(st, "sgd", Algo::kDqnReplay); }
 void BM_UpdateAdamBaselineDqnBatch1(benchmark::State& st) { update_bench(st, "adam", Algo::kDqn); }
-BENCHMARK(BM_UpdateAdamBatch32);
-BENCHMARK(BM_UpdateSgdBatch32);
-BENCHMARK(BM_UpdateAdamBaselineDqnBatch1);
+// Argument: 0 = the paper's observation, 1 = the anchor's 16 inputs, 2 = our agents' default.
+BENCHMARK(BM_UpdateAdamBatch32)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_UpdateSgdBatch32)->Arg(0)->Arg(1);
+BENCHMARK(BM_UpdateAdamBaselineDqnBatch1)->Arg(0);
 
 // Single-state greedy action selection: forward of one state + masked argmax.
 void BM_SelectAction(benchmark::State& st) {
   AgentConfig config;
-  const int obs = UAVNAV_BENCH_OBS;
+  const int obs = obs_size(static_cast<int>(st.range(0)));
+  st.SetLabel("obs " + std::to_string(obs));
   DqnAgent agent(Algo::kDqnReplay, config, obs, kActions, 1);
   Rng rng(9);
   std::vector<std::vector<float>> states(64, std::vector<float>(obs));
@@ -78,6 +94,6 @@ void BM_SelectAction(benchmark::State& st) {
   st.counters["actions_per_s"] =
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SelectAction);
+BENCHMARK(BM_SelectAction)->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace

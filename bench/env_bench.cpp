@@ -22,7 +22,8 @@ using uavnav::env::UavState;
 int random_action(const UavState& s, Rng& rng, int moves_per_uav) {
   int a = 0;
   for (int u = s.num_uavs() - 1; u >= 0; --u)
-    a = a * moves_per_uav + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(s.num_moves(u))));
+    a = a * moves_per_uav +
+        static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(s.num_moves(u))));
   return a;
 }
 
@@ -50,7 +51,8 @@ void BM_EnvStepWithReset(benchmark::State& bench) {
   const int m = game.moves_per_uav();
   double sum = 0.0;
   for (auto _ : bench) {
-    if (s->is_terminal()) game.reset(*s, uavnav::derive_seed(1, uavnav::Stream::kTrainEpisode, ++episode));
+    if (s->is_terminal())
+      game.reset(*s, uavnav::derive_seed(1, uavnav::Stream::kTrainEpisode, ++episode));
     sum += s->apply_action(random_action(*s, rng, m));
   }
   benchmark::DoNotOptimize(sum);

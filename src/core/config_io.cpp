@@ -199,6 +199,15 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(agent, train_episodes), closed(0, 1e7), "default training budget, episodes"},
       {UAVNAV_KEY(agent, learn_start_steps), closed(0, 1e9),
        "transitions collected before the first update"},
+      {UAVNAV_KEY(agent, action_set),
+       {"safe", "valid"},
+       "moves the agent chooses from: safe (valid and keeping (15)) or valid (all valid moves)"},
+      {UAVNAV_KEY(agent, reward_shaping),
+       {"coverage", "none"},
+       "coverage: the (16) penalty credited when a point is covered; none: as in the paper"},
+      {UAVNAV_KEY(agent, features),
+       {"moves", "env"},
+       "network input: moves (observation plus per-(UAV, move) features) or env (observation)"},
   };
   return kEntries;
 }

@@ -24,16 +24,16 @@ using scenario::kBsPoint;
 struct UavState::Episode {
   scenario::EpisodeLayout layout;
   int num_devices = 0;
-  int num_device_points = 0;             // points other than b with >= 1 device
+  int num_device_points = 0;  // points other than b with >= 1 device
   double ee_ref_bit_per_j = 1.0;
-  double subchannel_bandwidth_hz = 0.0;  // beta_u / |I|, eq. (5)
-  double bits_per_log2_unit = 0.0;       // subchannel bandwidth * slot_s
-  std::vector<int> device_point;         // per device
+  double subchannel_bandwidth_hz = 0.0;         // beta_u / |I|, eq. (5)
+  double bits_per_log2_unit = 0.0;              // subchannel bandwidth * slot_s
+  std::vector<int> device_point;                // per device
   std::vector<std::uint8_t> point_has_devices;  // per point (b: 0)
-  std::vector<int> cov_start;            // CSR: devices within coverage of point p
-  std::vector<int> cov_devices;          //   (horizontal distance <= coverage_radius_m)
-  std::vector<std::uint8_t> in_coverage;  // [p * I + i]
-  std::vector<double> gain_w;            // [(p * U + u) * I + i]: eq. (3) received power
+  std::vector<int> cov_start;                   // CSR: devices within coverage of point p
+  std::vector<int> cov_devices;                 //   (horizontal distance <= coverage_radius_m)
+  std::vector<std::uint8_t> in_coverage;        // [p * I + i]
+  std::vector<double> gain_w;                   // [(p * U + u) * I + i]: eq. (3) received power
 };
 
 namespace {
@@ -57,8 +57,7 @@ void check_explicit_graph(const scenario::TrajectoryGraph& g, const Config& conf
     for (size_t k = 0; k < g.adjacency[p].size(); ++k) {
       const scenario::Link& l = g.adjacency[p][k];
       if (l.to < 0 || l.to >= n || l.to == p || (k > 0 && g.adjacency[p][k - 1].to >= l.to) ||
-          g.link_length_m(l.to, p) != l.length_m || !(l.length_m > 0.0) ||
-          l.length_m > max_link_m)
+          g.link_length_m(l.to, p) != l.length_m || !(l.length_m > 0.0) || l.length_m > max_link_m)
         throw ConfigError("explicit graph: bad link at point " + std::to_string(p) +
                           " (must be symmetric, sorted, 0 < length <= max_speed_mps * slot_s)");
     }
@@ -154,8 +153,7 @@ void UavGame::init_tables() {
   backhaul_capacity_bps_.assign(static_cast<size_t>(num_points_) * num_uavs_, 0.0);
   const scenario::Point& b = graph_.points[kBsPoint];
   for (int p = 0; p < num_points_; ++p) {
-    const double ground_m =
-        std::hypot(graph_.points[p].x_m - b.x_m, graph_.points[p].y_m - b.y_m);
+    const double ground_m = std::hypot(graph_.points[p].x_m - b.x_m, graph_.points[p].y_m - b.y_m);
     for (int u = 0; u < num_uavs_; ++u) {
       const double dist_m = std::hypot(ground_m, graph_.uav_altitudes_m[u]);
       const double rx_w = channel::friis_received_power_w(bh_tx_w, bh.gain_tx_dbi, bh.gain_rx_dbi,
@@ -164,6 +162,16 @@ void UavGame::init_tables() {
           channel::backhaul_capacity_bps(rx_w, bh_noise_w, bh.bandwidth_hz, ground_m, bh.range_m);
     }
   }
+  // eqs. (1)-(3) per UAV altitude over the ground distance; reset interpolates it.
+  const auto& up = config_.uplink;
+  const double up_tx_w = channel::dbm_to_w(up.tx_power_dbm);
+  const double max_ground_m = graph_.area_m * std::sqrt(2.0) + 2.0 * sc.device_spread_m + 10.0;
+  gain_table_size_ = static_cast<int>(std::ceil(max_ground_m / kGainStepM)) + 4;
+  gain_table_w_.resize(static_cast<size_t>(num_uavs_) * gain_table_size_);
+  for (int u = 0; u < num_uavs_; ++u)
+    for (int k = 0; k < gain_table_size_; ++k)
+      gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + k] = channel::received_power_w(
+          up_tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], k * kGainStepM, up));
   action_digit_.resize(static_cast<size_t>(num_actions_) * num_uavs_);
   for (int a = 0; a < num_actions_; ++a) {
     int rest = a;
@@ -172,6 +180,27 @@ void UavGame::init_tables() {
       rest /= moves_per_uav_;
     }
   }
+}
+
+double UavGame::uplink_gain_w(int u, double ground_m) const {
+  const double x = ground_m * (1.0 / kGainStepM);
+  const int k = static_cast<int>(x);
+  double t = x - k;
+  int b = k - 1;  // nodes b..b+3 at t = -1, 0, 1, 2 (one-sided at the origin, where the
+  if (b < 0) {    // elevation angle has a kink as a function of the signed distance)
+    b = 0;
+    t -= 1.0;
+  }
+  if (!(ground_m >= 0.0) || b + 3 >= gain_table_size_)
+    return channel::received_power_w(
+        channel::dbm_to_w(config_.uplink.tx_power_dbm),
+        channel::mean_path_loss_db(graph_.uav_altitudes_m[u], ground_m, config_.uplink));
+  const double* g = &gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + b];
+  // Cubic Lagrange interpolation on the uniform grid (reset inlines the same arithmetic).
+  const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
+  const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
+  const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
+  return w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
 }
 
 int UavGame::encode_action(std::span<const int> moves) const {
@@ -202,7 +231,8 @@ double UavGame::ee_ref_bit_per_j(int num_devices) const {
   if (config_.mdp.ee_ref_bit_per_j > 0.0) return config_.mdp.ee_ref_bit_per_j;
   // All generated data collected (uplink) and delivered (backhaul), both counted by eq. (12),
   // at the cheapest flight power of every UAV (loitering).
-  const double ref = 2.0 * num_devices * config_.data.device_rate_bps / (num_uavs_ * loiter_power_w_);
+  const double ref =
+      2.0 * num_devices * config_.data.device_rate_bps / (num_uavs_ * loiter_power_w_);
   return ref > 0.0 ? ref : 1.0;
 }
 
@@ -243,7 +273,8 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
         throw std::invalid_argument("layout: start points must be distinct");
   }
   for (const auto& d : layout.devices)
-    if (d.point < 0 || d.point >= P) throw std::invalid_argument("layout: device point out of range");
+    if (d.point < 0 || d.point >= P)
+      throw std::invalid_argument("layout: device point out of range");
 
   // Reuse the episode storage unless a clone still shares it.
   std::shared_ptr<UavState::Episode> ep;
@@ -268,11 +299,15 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
   // Coverage (horizontal distance <= coverage_radius_m) and eq. (3) received powers.
   const auto& up = config_.uplink;
   const double r2 = up.coverage_radius_m * up.coverage_radius_m;
-  const double tx_w = channel::dbm_to_w(up.tx_power_dbm);
   ep->cov_start.assign(P + 1, 0);
   ep->cov_devices.clear();
   ep->in_coverage.assign(static_cast<size_t>(P) * I, 0);
   ep->gain_w.resize(static_cast<size_t>(P) * U * I);
+  // The hot part of reset: P * I * U gains. The interpolation weights depend on the distance
+  // only, so they are shared by the U altitudes (same arithmetic as uplink_gain_w).
+  const double* table = gain_table_w_.data();
+  const int table_size = gain_table_size_;
+  double* gains = ep->gain_w.data();
   for (int p = 0; p < P; ++p) {
     const scenario::Point& pt = graph_.points[p];
     for (int i = 0; i < I; ++i) {
@@ -283,9 +318,25 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
         ep->cov_devices.push_back(i);
       }
       const double ground_m = std::sqrt(ground2);
-      for (int u = 0; u < U; ++u)
-        ep->gain_w[(p * U + u) * I + i] = channel::received_power_w(
-            tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], ground_m, up));
+      const double x = ground_m * (1.0 / kGainStepM);
+      const int k = static_cast<int>(x);
+      double t = x - k;
+      int b = k - 1;
+      if (b < 0) {
+        b = 0;
+        t -= 1.0;
+      }
+      if (b + 3 >= table_size) {  // beyond the table (explicit layouts only)
+        for (int u = 0; u < U; ++u) gains[(p * U + u) * I + i] = uplink_gain_w(u, ground_m);
+        continue;
+      }
+      const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
+      const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
+      const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
+      for (int u = 0; u < U; ++u) {
+        const double* g = table + static_cast<size_t>(u) * table_size + b;
+        gains[(p * U + u) * I + i] = w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+      }
     }
     ep->cov_start[p + 1] = static_cast<int>(ep->cov_devices.size());
   }
@@ -661,8 +712,9 @@ void UavState::observation(std::span<float> out) const {
   const auto& sc = g.config_.scenario;
   const int U = g.num_uavs_, P = g.num_points_;
   const double inv_area = 1.0 / g.graph_.area_m;
-  const double h_max = std::max(sc.uav_altitude_max_m, *std::max_element(
-      g.graph_.uav_altitudes_m.begin(), g.graph_.uav_altitudes_m.end()));
+  const double h_max =
+      std::max(sc.uav_altitude_max_m,
+               *std::max_element(g.graph_.uav_altitudes_m.begin(), g.graph_.uav_altitudes_m.end()));
   auto clamp01 = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
   int k = 0;
   for (int u = 0; u < U; ++u) {

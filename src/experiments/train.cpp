@@ -10,6 +10,7 @@
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/trainer.hpp"
 
@@ -55,7 +56,7 @@ std::uint64_t graph_fingerprint(const scenario::TrajectoryGraph& g) {
 }
 
 std::string csv_row(const rl::EpisodeStats& s, const env::EpisodeMetrics& m) {
-  return std::to_string(s.episode) + "," + fmt(s.episode_return) + "," +
+  return std::to_string(s.episode) + "," + fmt(m.cumulative_reward) + "," +
          fmt(m.mean_normalised_aoi) + "," + fmt(m.mean_normalised_ee) + "," + fmt(s.epsilon) + "," +
          fmt(s.mean_loss) + "\n";
 }
@@ -120,14 +121,24 @@ std::string join(const std::vector<std::string>& lines) {
 
 nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed) {
   const Config& c = game.config();
+  const AgentView view = agent_view(c.agent);
   return {{"env", "uav"},
           {"observation", c.mdp.observation},
-          {"observation_size", game.observation_size()},
+          {"env_observation_size", game.observation_size()},
           {"observation_fields",
            c.mdp.observation == "rich"
                ? "per UAV (x, y, h); b (x, y); running EE; running AoI; per point AoI; per "
                  "point owner; per UAV battery; per UAV carried share; t/T"
                : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
+          {"features", c.agent.features},
+          {"feature_fields",
+           view.features == Features::kMoves
+               ? "then per UAV u, per move k: exists, data waiting at the target, target AoI, "
+                 "target unvisited, target is b, link length / (v_max slot)"
+               : "none"},
+          {"agent_observation_size", agent_observation_size(game, view.features)},
+          {"action_set", c.agent.action_set},
+          {"reward_shaping", c.agent.reward_shaping},
           {"num_uavs", game.num_uavs()},
           {"num_points", game.num_points()},
           {"max_degree", c.scenario.max_degree},
@@ -140,6 +151,25 @@ nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed) 
           {"graph_fingerprint", hex64(graph_fingerprint(game.graph()))}};
 }
 
+AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
+  const auto& layout = meta.layout;
+  auto field = [&](const char* key) {
+    if (!layout.is_object() || !layout.contains(key) || !layout[key].is_string()) {
+      throw InputError("model '" + source + "': layout." + key + " missing");
+    }
+    return layout[key].get<std::string>();
+  };
+  AgentConfig agent;
+  agent.action_set = field("action_set");
+  agent.reward_shaping = field("reward_shaping");
+  agent.features = field("features");
+  try {
+    return agent_view(agent);
+  } catch (const ConfigError& e) {
+    throw InputError("model '" + source + "': " + e.what());
+  }
+}
+
 void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
                       const std::string& source) {
   const nlohmann::json want = model_layout(game, 0);
@@ -148,17 +178,18 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
     return "|P| = " + j.value("num_points", nlohmann::json()).dump() +
            ", |U| = " + j.value("num_uavs", nlohmann::json()).dump() + ", observation " +
            j.value("observation", nlohmann::json()).dump() + " (size " +
-           j.value("observation_size", nlohmann::json()).dump() + "), " +
+           j.value("env_observation_size", nlohmann::json()).dump() + "), " +
            j.value("num_actions", nlohmann::json()).dump() + " joint actions";
   };
-  for (const char* key : {"env", "observation", "observation_size", "num_uavs", "num_points",
+  for (const char* key : {"env", "observation", "env_observation_size", "num_uavs", "num_points",
                           "max_degree", "moves_per_uav", "num_actions"}) {
     if (!have.is_object() || !have.contains(key) || have[key] != want[key]) {
       throw InputError("model '" + source + "' was trained for " + describe(have) +
                        "; this scenario has " + describe(want) + " (field '" + key + "')");
     }
   }
-  if (meta.layer_sizes.front() != game.observation_size() ||
+  const AgentView view = model_view(meta, source);
+  if (meta.layer_sizes.front() != agent_observation_size(game, view.features) ||
       meta.layer_sizes.back() != game.num_distinct_actions()) {
     throw InputError("model '" + source + "': network shape does not fit this scenario");
   }
@@ -184,7 +215,8 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
   const std::string path = model_file_path(dir_or_file);
   rl::LoadedModel model = rl::load_model(path);
   check_model_fits(model.meta, game, path);
-  return std::make_unique<rl::QPolicy>(std::move(model.net), model.meta.algo);
+  return std::make_unique<ModelPolicy>(std::move(model.net), model_view(model.meta, path),
+                                       model.meta.algo);
 }
 
 TrainResult train(const TrainOptions& o) {
@@ -206,7 +238,8 @@ TrainResult train(const TrainOptions& o) {
     throw InputError("--out '" + o.out_dir + "': cannot create the directory: " + ec.message());
   }
   const env::UavGame game(config, o.seed);
-  rl::DqnAgent agent(algo, config.agent, game.observation_size(), game.num_distinct_actions(),
+  const AgentGame agent_game(game, agent_view(config.agent));
+  rl::DqnAgent agent(algo, config.agent, agent_game.observation_size(), game.num_distinct_actions(),
                      o.seed);
   rl::ModelMeta meta;
   meta.algo = rl::algo_name(algo);
@@ -246,7 +279,7 @@ TrainResult train(const TrainOptions& o) {
   }
   write_file_atomic((dir / kConfigFile).string(), config_to_toml(config));
 
-  rl::Trainer trainer(game, agent, o.seed);
+  rl::Trainer trainer(agent_game, agent, o.seed);
   auto save_progress = [&](int next_episode) {
     meta.episodes = next_episode;
     std::string log;
@@ -259,14 +292,16 @@ TrainResult train(const TrainOptions& o) {
   const std::int64_t steps0 = agent.env_steps(), updates0 = agent.updates();
   for (; e < episodes && (o.stop_after < 0 || ran < o.stop_after); ++e, ++ran) {
     const rl::EpisodeStats stats = trainer.run_episode(e);
-    const auto& state = dynamic_cast<const env::UavState&>(trainer.state());
-    rows.push_back(csv_row(stats, state.metrics()));
-    result.returns.push_back(stats.episode_return);
+    const auto& state = dynamic_cast<const AgentState&>(trainer.state()).base();
+    const env::EpisodeMetrics metrics = state.metrics();
+    rows.push_back(csv_row(stats, metrics));
+    result.returns.push_back(metrics.cumulative_reward);
     const std::size_t n = result.returns.size();
     const std::size_t k = std::min<std::size_t>(20, n);
     double recent = 0.0;
     for (std::size_t i = n - k; i < n; ++i) recent += result.returns[i];
-    progress.update(e + 1, stats.episode_return, recent / static_cast<double>(k), stats.epsilon);
+    progress.update(e + 1, metrics.cumulative_reward, recent / static_cast<double>(k),
+                    stats.epsilon);
     if ((e + 1) % o.checkpoint_every == 0 && e + 1 < episodes) save_progress(e + 1);
   }
   save_progress(e);
@@ -303,7 +338,7 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.algo = model.meta.algo;
   out.train_seed = model.meta.seed;
   out.train_episodes = model.meta.episodes;
-  rl::QPolicy policy(std::move(model.net), model.meta.algo);
+  ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo);
   SimulateReport& r = out.report;
   r.policy = out.algo;
   r.seed = seed;

@@ -24,8 +24,8 @@ namespace {
 }  // namespace
 
 void validate_agent_config(const AgentConfig& c) {
-  if (c.hidden_layers < 0 || c.hidden_layers > 8)
-    bad("hidden_layers", std::to_string(c.hidden_layers), "in [0, 8]");
+  if (c.hidden_layers < 0 || c.hidden_layers > 16)
+    bad("hidden_layers", std::to_string(c.hidden_layers), "in [0, 16]");
   if (c.hidden_units < 1 || c.hidden_units > 4096)
     bad("hidden_units", std::to_string(c.hidden_units), "in [1, 4096]");
   if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad("gamma", std::to_string(c.gamma), "in [0, 1]");
@@ -45,9 +45,9 @@ void validate_agent_config(const AgentConfig& c) {
     bad("epsilon_end", std::to_string(c.epsilon_end), "in [0, 1]");
   if (c.epsilon_decay_episodes < 0)
     bad("epsilon_decay_episodes", std::to_string(c.epsilon_decay_episodes), ">= 0");
-  if (c.train_episodes < 1) bad("train_episodes", std::to_string(c.train_episodes), ">= 1");
-  if (c.learn_start_steps < 1)
-    bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 1");
+  if (c.train_episodes < 0) bad("train_episodes", std::to_string(c.train_episodes), ">= 0");
+  if (c.learn_start_steps < 0)
+    bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 0");
 }
 
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_actions) {

@@ -13,11 +13,13 @@
 namespace uavnav::scenario {
 namespace {
 
-constexpr int kMaxGraphTries = 500;          // whole-graph redraws
+constexpr int kMaxGraphTries = 500;              // whole-graph redraws
 constexpr int kMaxPointAttemptsPerPoint = 2000;  // rejection-sampling draws per point
-constexpr int kMaxPlacementFailures = 20;     // graph draws whose points could not be placed
+constexpr int kMaxPlacementFailures = 20;        // graph draws whose points could not be placed
 
-double distance_m(const Point& a, const Point& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
+double distance_m(const Point& a, const Point& b) {
+  return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m);
+}
 
 // Disjoint-set forest for the connecting pass.
 class DisjointSets {
@@ -75,12 +77,16 @@ bool place_points(const Config& config, Rng& rng, std::vector<Point>& points) {
 class GraphBuilder {
  public:
   GraphBuilder(const std::vector<Point>& points, int max_degree, double max_link_m)
-      : points_(points), n_(static_cast<int>(points.size())), max_degree_(max_degree),
-        max_link_m_(max_link_m), linked_(static_cast<size_t>(n_) * n_, 0), degree_(n_, 0) {}
+      : points_(points),
+        n_(static_cast<int>(points.size())),
+        max_degree_(max_degree),
+        max_link_m_(max_link_m),
+        linked_(static_cast<size_t>(n_) * n_, 0),
+        degree_(n_, 0) {}
 
   bool can_link(int a, int b) const {
-    return a != b && !linked_[a * n_ + b] && degree_[a] < max_degree_ &&
-           degree_[b] < max_degree_ && distance_m(points_[a], points_[b]) <= max_link_m_;
+    return a != b && !linked_[a * n_ + b] && degree_[a] < max_degree_ && degree_[b] < max_degree_ &&
+           distance_m(points_[a], points_[b]) <= max_link_m_;
   }
   void link(int a, int b) {
     linked_[a * n_ + b] = linked_[b * n_ + a] = 1;
@@ -133,8 +139,7 @@ std::vector<std::vector<Link>> link_points(const Config& config, const std::vect
   // 2. Each point to its neighbours_per_point nearest points, where feasible.
   for (int p = 0; p < n; ++p) {
     const std::vector<int> order = g.by_distance(p);
-    for (int k = 0; k < std::min<int>(sc.neighbours_per_point, static_cast<int>(order.size()));
-         ++k)
+    for (int k = 0; k < std::min<int>(sc.neighbours_per_point, static_cast<int>(order.size())); ++k)
       if (g.can_link(p, order[k])) g.link(p, order[k]);
   }
   // 3. Connect the components by the shortest feasible links (Kruskal-like).
@@ -201,7 +206,8 @@ std::string check_graph(const TrajectoryGraph& graph, const Config& config) {
   const int n = graph.num_points();
   if (n < 2) return "fewer than 2 points";
   if (static_cast<int>(graph.adjacency.size()) != n) return "adjacency size != number of points";
-  if (graph.points[kBsPoint].x_m != graph.area_m / 2 || graph.points[kBsPoint].y_m != graph.area_m / 2)
+  if (graph.points[kBsPoint].x_m != graph.area_m / 2 ||
+      graph.points[kBsPoint].y_m != graph.area_m / 2)
     return "b (point 0) is not at the centre of the area";
   if (graph.num_uavs() != sc.num_uavs) return "uav_altitudes_m.size() != scenario.num_uavs";
   for (double h : graph.uav_altitudes_m)
@@ -247,8 +253,9 @@ std::string check_graph(const TrajectoryGraph& graph, const Config& config) {
 TrajectoryGraph generate_graph(const Config& config, std::uint64_t graph_seed) {
   const auto& sc = config.scenario;
   if (sc.num_points < 2 || sc.num_uavs < 1 || sc.max_degree < 1)
-    throw ConfigError("scenario.num_points must be >= 2, scenario.num_uavs and "
-                      "scenario.max_degree >= 1");
+    throw ConfigError(
+        "scenario.num_points must be >= 2, scenario.num_uavs and "
+        "scenario.max_degree >= 1");
   if (sc.num_uavs > sc.num_points)
     throw ConfigError("scenario.num_uavs (" + std::to_string(sc.num_uavs) +
                       ") must not exceed scenario.num_points (" + std::to_string(sc.num_points) +

@@ -17,8 +17,7 @@ EpisodeLayout draw_episode(const TrajectoryGraph& graph, const Config& config,
   const int n_points = graph.num_points();
   const int n_uavs = graph.num_uavs();
   if (n_points < 2) throw ConfigError("scenario.num_points must be >= 2");
-  if (n_uavs > n_points)
-    throw ConfigError("scenario.num_uavs must not exceed scenario.num_points");
+  if (n_uavs > n_points) throw ConfigError("scenario.num_uavs must not exceed scenario.num_points");
   Rng rng(episode_seed);
   EpisodeLayout layout;
   int n_devices = sc.num_devices;
@@ -37,8 +36,8 @@ EpisodeLayout draw_episode(const TrajectoryGraph& graph, const Config& config,
       if (dx * dx + dy * dy > 1.0) continue;
       d.x_m = p.x_m + sc.device_spread_m * dx;
       d.y_m = p.y_m + sc.device_spread_m * dy;
-      const bool inside = d.x_m >= 0.0 && d.x_m <= graph.area_m && d.y_m >= 0.0 &&
-                          d.y_m <= graph.area_m;
+      const bool inside =
+          d.x_m >= 0.0 && d.x_m <= graph.area_m && d.y_m >= 0.0 && d.y_m <= graph.area_m;
       if (inside || attempt >= 1000) break;
     }
   }

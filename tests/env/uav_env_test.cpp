@@ -26,7 +26,8 @@ constexpr double kPi = 3.14159265358979323846;
 // Independent re-derivation of eqs. (1)-(3) (model-notes), in watts.
 double ref_rx_w(const Config& c, double h, double ground) {
   const double theta = ground == 0.0 ? 90.0 : std::atan(h / ground) * 180.0 / kPi;
-  const double plos = 1.0 / (1.0 + c.uplink.los_a * std::exp(-c.uplink.los_b * (theta - c.uplink.los_a)));
+  const double plos =
+      1.0 / (1.0 + c.uplink.los_a * std::exp(-c.uplink.los_b * (theta - c.uplink.los_a)));
   const double d = std::sqrt(h * h + ground * ground);
   const double fspl = 20.0 * std::log10(4.0 * kPi * c.uplink.carrier_freq_hz * d / kC);
   const double pl = fspl + plos * c.uplink.eta_los_db + (1.0 - plos) * c.uplink.eta_nlos_db;
@@ -38,7 +39,9 @@ double ref_prop_w(const Config& c, double v, double a) {
   return p.k1 * v * v * v + p.k2 / v * (1.0 + a * a / (p.gravity_mps2 * p.gravity_mps2));
 }
 
-double loiter_v(const Config& c) { return std::pow(c.propulsion.k2 / (3.0 * c.propulsion.k1), 0.25); }
+double loiter_v(const Config& c) {
+  return std::pow(c.propulsion.k2 / (3.0 * c.propulsion.k1), 0.25);
+}
 
 double noise_w(const Config& c) { return std::pow(10.0, (c.uplink.noise_dbm - 30.0) / 10.0); }
 
@@ -46,8 +49,8 @@ double ref_backhaul_bps(const Config& c, double h, double ground) {
   const auto& b = c.backhaul;
   const double d = std::sqrt(h * h + ground * ground);
   const double lam = kC / (4.0 * kPi * d * b.carrier_freq_hz);
-  const double rx = std::pow(10.0, (b.tx_power_dbm - 30.0 + b.gain_tx_dbi + b.gain_rx_dbi) / 10.0) *
-                    lam * lam;
+  const double rx =
+      std::pow(10.0, (b.tx_power_dbm - 30.0 + b.gain_tx_dbi + b.gain_rx_dbi) / 10.0) * lam * lam;
   return b.bandwidth_hz * std::log2(1.0 + rx / std::pow(10.0, (b.noise_dbm - 30.0) / 10.0));
 }
 
@@ -276,7 +279,7 @@ TEST(UavEnvTest, EmptyBatteryViolates17AndGrounds) {
   EXPECT_TRUE(s->last_step().battery_emptied);
   EXPECT_TRUE(s->last_step().energy_violated);
   EXPECT_DOUBLE_EQ(s->last_step().reward, -c.mdp.alpha1 - 1.0);  // + 1 uncovered point
-  EXPECT_TRUE(s->is_terminal());  // both batteries empty
+  EXPECT_TRUE(s->is_terminal());                                 // both batteries empty
   EXPECT_DOUBLE_EQ(s->battery_j(0), 0.0);
   EXPECT_FALSE(s->uav_alive(0));
 }
@@ -421,7 +424,7 @@ TEST(UavEnvTest, ObservationSizesAndRange) {
     }
     s->observation(obs);
     EXPECT_FLOAT_EQ(obs[9], 0.5f);  // b's x / area
-    if (g == &rich)  // t / T at the end (earlier than T when all batteries ran out)
+    if (g == &rich)                 // t / T at the end (earlier than T when all batteries ran out)
       EXPECT_FLOAT_EQ(obs.back(), static_cast<float>(s->time_slot() / 60.0));
   }
 }
@@ -461,8 +464,8 @@ TEST(UavEnvTest, MetricsAgreeWithStepRecords) {
   EXPECT_DOUBLE_EQ(m.energy_violation_fraction, en / T);
   EXPECT_DOUBLE_EQ(m.aoi_violation_fraction, ao / T);
   EXPECT_NEAR(m.uav_resource_utilisation, ok_uplinks / (3.0 * 100 * T), 1e-12);
-  EXPECT_NEAR(m.bandwidth_efficiency_bps_per_hz,
-              (uplink + delivered) / (T * 6.0) / (20e6 + 2e9), 1e-15);
+  EXPECT_NEAR(m.bandwidth_efficiency_bps_per_hz, (uplink + delivered) / (T * 6.0) / (20e6 + 2e9),
+              1e-15);
   EXPECT_GT(uplink, 0.0);
 }
 
@@ -474,6 +477,30 @@ TEST(UavEnvTest, ExplicitGraphIsChecked) {
   TrajectoryGraph far = tiny_graph({200.0, 150.0});
   far.adjacency[0][1].length_m = far.adjacency[2][0].length_m = 700.0;  // > 600 m flyable
   EXPECT_THROW(UavGame(c, far), ConfigError);
+}
+
+}  // namespace
+}  // namespace uavnav::env
+
+namespace uavnav::env {
+namespace {
+
+TEST(UavEnvTest, GainTableMatchesTheChannelModel) {
+  Config c;
+  c.scenario.uav_altitude_min_m = 60.0;  // low altitude: the sharpest curve of eqs. (1)-(3)
+  const UavGame game(c, 12);
+  Rng rng(4);
+  double worst = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    const int u = static_cast<int>(rng.uniform_int(3));
+    const double d = n < 200 ? n * 0.013 : rng.uniform(0.0, 2900.0);
+    const double exact = ref_rx_w(c, game.graph().uav_altitudes_m[u], d);
+    worst = std::max(worst, std::abs(game.uplink_gain_w(u, d) / exact - 1.0));
+  }
+  EXPECT_LT(worst, 1e-8);
+  // Beyond the table: exact evaluation.
+  const double far = ref_rx_w(c, game.graph().uav_altitudes_m[0], 9000.0);
+  EXPECT_NEAR(game.uplink_gain_w(0, 9000.0) / far, 1.0, 1e-12);
 }
 
 }  // namespace

@@ -64,7 +64,8 @@ TEST(GraphTest, OtherSizesHoldInvariants) {
 
 TEST(GraphTest, SameSeedSameGraphOtherSeedDiffers) {
   const Config c;
-  const TrajectoryGraph a = generate_graph(c, 7), b = generate_graph(c, 7), d = generate_graph(c, 8);
+  const TrajectoryGraph a = generate_graph(c, 7), b = generate_graph(c, 7),
+                        d = generate_graph(c, 8);
   ASSERT_EQ(a.num_points(), b.num_points());
   for (int p = 0; p < a.num_points(); ++p) {
     EXPECT_EQ(a.points[p].x_m, b.points[p].x_m);

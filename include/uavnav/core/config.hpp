@@ -87,8 +87,11 @@ struct AgentConfig {
   double epsilon_start = 1.0;
   double epsilon_end = 0.05;
   int epsilon_decay_episodes = 300;  // linear decay length
-  int train_episodes = 500;          // default training budget
+  int train_episodes = 1000;         // default training budget
   int learn_start_steps = 64;        // transitions collected before the first update
+  std::string action_set = "safe";   // "safe": valid moves keeping (15); "valid": all valid
+  std::string reward_shaping = "coverage";  // "coverage": (16) credited when a point is covered
+  std::string features = "moves";    // "moves": env observation + per-(UAV, move) features
 };
 
 struct Config {

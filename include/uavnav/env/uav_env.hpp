@@ -26,26 +26,26 @@ namespace uavnav::env {
 // What one apply_action did. Per-UAV vectors have num_uavs entries, per-point vectors
 // num_points entries. Valid after the first apply_action of an episode (slot >= 1).
 struct StepRecord {
-  int slot = 0;                       // 1-based index of the slot just played
-  bool trajectory_violated = false;   // (15)
-  bool coverage_violated = false;     // (16), only evaluated at the final slot
-  bool energy_violated = false;       // (17): normalised EE < threshold or a battery emptied
-  bool aoi_violated = false;          // (18): mean normalised AoI > threshold
-  bool battery_emptied = false;       // some battery reached 0 in this slot
-  bool final_slot = false;            // the episode ended with this slot
-  int uncovered_points = 0;           // points never visited so far (penalised at the end)
-  int served_devices = 0;             // associated device-subchannels
-  int successful_uplinks = 0;         // ... with SINR > threshold and > 0 bits
-  double uplink_bits = 0.0;           // all UAVs
-  double delivered_bits = 0.0;        // backhaul, all UAVs
-  double propulsion_energy_j = 0.0;   // all UAVs
-  double backhaul_energy_j = 0.0;     // all UAVs
-  double energy_j = 0.0;              // propulsion + backhaul
-  double ee_bit_per_j = 0.0;          // eq. (12) of the slot
-  double normalised_ee = 0.0;         // ee / ee_ref, capped at 1
-  double mean_normalised_aoi = 0.0;   // over points with devices, b excluded
-  double reward = 0.0;                // eq. (19), incl. the end-of-episode (16) penalty
-  std::vector<int> uav_points;        // after the move
+  int slot = 0;                      // 1-based index of the slot just played
+  bool trajectory_violated = false;  // (15)
+  bool coverage_violated = false;    // (16), only evaluated at the final slot
+  bool energy_violated = false;      // (17): normalised EE < threshold or a battery emptied
+  bool aoi_violated = false;         // (18): mean normalised AoI > threshold
+  bool battery_emptied = false;      // some battery reached 0 in this slot
+  bool final_slot = false;           // the episode ended with this slot
+  int uncovered_points = 0;          // points never visited so far (penalised at the end)
+  int served_devices = 0;            // associated device-subchannels
+  int successful_uplinks = 0;        // ... with SINR > threshold and > 0 bits
+  double uplink_bits = 0.0;          // all UAVs
+  double delivered_bits = 0.0;       // backhaul, all UAVs
+  double propulsion_energy_j = 0.0;  // all UAVs
+  double backhaul_energy_j = 0.0;    // all UAVs
+  double energy_j = 0.0;             // propulsion + backhaul
+  double ee_bit_per_j = 0.0;         // eq. (12) of the slot
+  double normalised_ee = 0.0;        // ee / ee_ref, capped at 1
+  double mean_normalised_aoi = 0.0;  // over points with devices, b excluded
+  double reward = 0.0;               // eq. (19), incl. the end-of-episode (16) penalty
+  std::vector<int> uav_points;       // after the move
   std::vector<double> uav_propulsion_energy_j;
   std::vector<double> uav_backhaul_energy_j;
   std::vector<double> uav_uplink_bits;
@@ -90,6 +90,10 @@ class UavGame final : public Game {
   // mdp.ee_ref_bit_per_j when > 0, else 2 |I| device_rate_bps / (|U| P_loiter).
   double ee_ref_bit_per_j(int num_devices) const;
   double loiter_speed_mps() const { return loiter_speed_mps_; }
+  // eqs. (1)-(3): received power (W) at UAV u of a device ground_m away horizontally, from
+  // the per-scenario table (cubic interpolation on a 0.5 m grid, relative error < 1e-8;
+  // exact channel:: evaluation beyond the table). What the environment uses.
+  double uplink_gain_w(int u, double ground_m) const;
 
  private:
   friend class UavState;
@@ -106,17 +110,21 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
-  std::vector<int> move_target_;            // [point * moves_per_uav + move] -> point or -1
-  std::vector<int> move_speed_id_;          // same index -> speed class (0 = loiter)
-  std::vector<double> speed_class_mps_;     // speed of each class
-  std::vector<double> flight_energy_j_;     // [prev_class * num_classes + class]
-  std::vector<double> flight_speed_mps_;    // speed after that transition
+  std::vector<int> move_target_;               // [point * moves_per_uav + move] -> point or -1
+  std::vector<int> move_speed_id_;             // same index -> speed class (0 = loiter)
+  std::vector<double> speed_class_mps_;        // speed of each class
+  std::vector<double> flight_energy_j_;        // [prev_class * num_classes + class]
+  std::vector<double> flight_speed_mps_;       // speed after that transition
   std::vector<double> backhaul_capacity_bps_;  // [point * num_uavs + u], eq. (7)
-  std::vector<int> action_digit_;           // [joint * num_uavs + u] -> move of UAV u
+  std::vector<int> action_digit_;              // [joint * num_uavs + u] -> move of UAV u
+  static constexpr double kGainStepM = 0.5;    // grid of the uplink gain table
+  int gain_table_size_ = 0;                    // nodes per UAV, at 0, 0.5, 1, ... m
+  std::vector<double> gain_table_w_;           // [u * size + k]: received power at k * step
 };
 
 class UavState final : public State {
  public:
+  // Storage only: a state is usable after UavGame::reset (new_state does both).
   explicit UavState(const UavGame& game);
   ~UavState() override;
 

@@ -12,6 +12,7 @@
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/env/policy.hpp"
+#include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/rl/model_file.hpp"
 
@@ -58,6 +59,10 @@ TrainResult train(const TrainOptions& options);
 nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed);
 void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
                       const std::string& source);
+
+// How a model sees the environment (layout.action_set, reward_shaping, features);
+// InputError if absent or unknown.
+AgentView model_view(const rl::ModelMeta& meta, const std::string& source);
 
 // The model file of a model directory (DIR/model.uavnav), or the path itself if a file.
 std::string model_file_path(const std::string& dir_or_file);

@@ -58,7 +58,7 @@ TrajectoryGraph generate_graph(const Config& config, std::uint64_t graph_seed);
 std::string check_graph(const TrajectoryGraph& graph, const Config& config);
 
 struct Device {
-  int point = 0;    // trajectory point the device belongs to (never b)
+  int point = 0;     // trajectory point the device belongs to (never b)
   double x_m = 0.0;  // position, uniform in the disc of radius device_spread_m around it
   double y_m = 0.0;
 };

@@ -1,0 +1,167 @@
+#include "uavnav/experiments/agent_env.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "uavnav/core/error.hpp"
+
+namespace uavnav::experiments {
+
+ActionSet parse_action_set(const std::string& name) {
+  if (name == "safe") return ActionSet::kSafe;
+  if (name == "valid") return ActionSet::kValid;
+  throw ConfigError("agent.action_set = '" + name + "': allowed values are 'safe' and 'valid'");
+}
+
+std::string action_set_name(ActionSet set) { return set == ActionSet::kSafe ? "safe" : "valid"; }
+
+Shaping parse_shaping(const std::string& name) {
+  if (name == "coverage") return Shaping::kCoverage;
+  if (name == "none") return Shaping::kNone;
+  throw ConfigError("agent.reward_shaping = '" + name +
+                    "': allowed values are 'coverage' and 'none'");
+}
+
+Features parse_features(const std::string& name) {
+  if (name == "moves") return Features::kMoves;
+  if (name == "env") return Features::kEnv;
+  throw ConfigError("agent.features = '" + name + "': allowed values are 'moves' and 'env'");
+}
+
+AgentView agent_view(const AgentConfig& config) {
+  return {parse_action_set(config.action_set), parse_shaping(config.reward_shaping),
+          parse_features(config.features)};
+}
+
+namespace {
+constexpr int kMoveFeatures = 6;
+}  // namespace
+
+int agent_observation_size(const env::UavGame& game, Features features) {
+  const int extra =
+      features == Features::kMoves ? game.num_uavs() * game.moves_per_uav() * kMoveFeatures : 0;
+  return game.observation_size() + extra;
+}
+
+void agent_observation(const env::UavState& state, Features features, std::span<float> out) {
+  const env::UavGame& game = state.game();
+  const int base = game.observation_size();
+  state.observation(out.first(static_cast<std::size_t>(base)));
+  if (features == Features::kEnv) return;
+  const Config& c = game.config();
+  const auto& graph = game.graph();
+  const int P = game.num_points();
+  // Data waiting at each point: its devices' buffers, normalised by what a point with an
+  // average share of the devices holds when full (capped at 1).
+  float pending[256];
+  const int np = std::min(P, 256);
+  std::fill(pending, pending + np, 0.0f);
+  const auto& devices = state.layout().devices;
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    if (devices[i].point < np) {
+      pending[devices[i].point] +=
+          static_cast<float>(state.device_buffer_bits(static_cast<int>(i)));
+    }
+  }
+  const double full =
+      c.data.device_buffer_bits * std::max<double>(1.0, devices.size()) / std::max(1, P - 1);
+  const double max_link = c.propulsion.max_speed_mps * c.scenario.slot_s;
+  float* f = out.data() + base;
+  for (int u = 0; u < game.num_uavs(); ++u) {
+    const int at = state.uav_point(u);
+    for (int k = 0; k < game.moves_per_uav(); ++k) {
+      const int to = game.move_target(at, k);
+      if (to < 0 || to >= np) {
+        std::fill(f, f + kMoveFeatures, 0.0f);
+      } else {
+        f[0] = 1.0f;
+        f[1] = static_cast<float>(std::min(1.0, pending[to] / full));
+        f[2] = static_cast<float>(state.normalised_aoi(to));
+        f[3] = state.point_visited(to) ? 0.0f : 1.0f;
+        f[4] = to == scenario::kBsPoint ? 1.0f : 0.0f;
+        f[5] = k == 0 ? 0.0f
+                      : static_cast<float>(std::min(1.0, graph.link_length_m(at, to) / max_link));
+      }
+      f += kMoveFeatures;
+    }
+  }
+}
+
+void agent_action_mask(const env::UavState& state, ActionSet set, std::span<std::uint8_t> mask) {
+  state.legal_actions_mask(mask);
+  if (set == ActionSet::kValid) return;
+  bool any = false;
+  for (std::size_t a = 0; a < mask.size(); ++a) {
+    if (mask[a] != 0 && state.would_violate_trajectory(static_cast<int>(a))) mask[a] = 2;
+    any = any || mask[a] == 1;
+  }
+  // Keep the moves that respect (15); when none does, every valid move.
+  for (auto& m : mask) m = any ? (m == 1 ? 1 : 0) : (m != 0 ? 1 : 0);
+}
+
+AgentState::AgentState(std::unique_ptr<env::UavState> base, AgentView view)
+    : base_(std::move(base)), view_(view), scratch_(base_->num_distinct_actions()) {}
+
+void AgentState::legal_actions_mask(std::span<std::uint8_t> mask) const {
+  agent_action_mask(*base_, view_.action_set, mask);
+}
+
+bool AgentState::is_legal(int joint_action) const {
+  if (joint_action < 0 || joint_action >= num_distinct_actions()) return false;
+  agent_action_mask(*base_, view_.action_set, scratch_);
+  return scratch_[joint_action] != 0;
+}
+
+double AgentState::apply_action(int joint_action) {
+  if (view_.shaping == Shaping::kNone) return base_->apply_action(joint_action);
+  const int before = base_->uncovered_points();
+  double reward = base_->apply_action(joint_action);
+  const int after = base_->uncovered_points();
+  const auto& mdp = base_->game().config().mdp;
+  const double per_point = mdp.alpha1 * mdp.coverage_penalty_per_point;
+  reward += per_point * (before - after);                 // (16) credited when a point is covered
+  if (base_->is_terminal()) reward += per_point * after;  // ... instead of at the end
+  return reward;
+}
+
+std::unique_ptr<env::State> AgentState::clone() const {
+  auto copy = std::make_unique<env::UavState>(base_->game());
+  copy->copy_from(*base_);
+  return std::make_unique<AgentState>(std::move(copy), view_);
+}
+
+void AgentState::copy_from(const env::State& other) {
+  const auto* o = dynamic_cast<const AgentState*>(&other);
+  if (o == nullptr) throw std::invalid_argument("AgentState::copy_from: not an AgentState");
+  base_->copy_from(*o->base_);
+  view_ = o->view_;
+}
+
+std::unique_ptr<env::State> AgentGame::new_initial_state(std::uint64_t episode_seed) const {
+  return std::make_unique<AgentState>(game_.new_state(episode_seed), view_);
+}
+
+void AgentGame::reset(env::State& state, std::uint64_t episode_seed) const {
+  game_.reset(dynamic_cast<AgentState&>(state).base(), episode_seed);
+}
+
+ModelPolicy::ModelPolicy(rl::Mlp net, AgentView view, std::string name)
+    : net_(std::move(net)),
+      view_(view),
+      name_(std::move(name)),
+      ws_(net_, 1),
+      mask_(net_.output_size()) {}
+
+int ModelPolicy::select_action(const env::State& state) {
+  const auto* agent_state = dynamic_cast<const AgentState*>(&state);
+  const auto& uav =
+      agent_state != nullptr ? agent_state->base() : dynamic_cast<const env::UavState&>(state);
+  agent_observation(uav, view_.features, std::span<float>(ws_.input().data(), net_.input_size()));
+  agent_action_mask(uav, view_.action_set, mask_);
+  rl::forward(net_, ws_, 1);
+  const int a = rl::masked_argmax(ws_.output().data(), mask_);
+  if (a < 0) throw std::invalid_argument("ModelPolicy: no valid action");
+  return a;
+}
+
+}  // namespace uavnav::experiments
