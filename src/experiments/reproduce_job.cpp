@@ -5,6 +5,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/reproduce.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/rl/dqn.hpp"
@@ -54,8 +55,18 @@ nlohmann::json summary_json(const std::vector<env::EpisodeMetrics>& episodes) {
 constexpr int kCurveEpisodes = 5;
 constexpr int kCurvePoints = 10;
 
-// Algorithm 1, step 2 in memory: trains on job.train_episodes episodes and returns the
-// network acting greedily on Q (step 3), plus the test-return curve.
+// Mean eq. (19) return of the network acting greedily on the first test episodes.
+double curve_return(const env::UavGame& game, const rl::Mlp& net, const AgentView& view,
+                    const std::string& name, std::uint64_t seed) {
+  ModelPolicy policy(net, view, name);
+  double sum = 0.0;
+  for (const auto& m : run_episodes(game, policy, kCurveEpisodes, seed)) sum += m.cumulative_reward;
+  return sum / kCurveEpisodes;
+}
+
+// Algorithm 1, step 2 in memory, exactly as `uavnav train` (the agent's view of the
+// environment: action set, shaping, features): trains on job.train_episodes episodes and
+// returns the network acting greedily on Q (step 3), plus the test-return curve.
 std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec& job,
                                          nlohmann::json* curve) {
   AgentConfig agent_config = job.config.agent;
@@ -64,23 +75,25 @@ std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec
   // schedule is compressed to 60% of the budget (docs/reproduce.md).
   agent_config.epsilon_decay_episodes =
       std::min(agent_config.epsilon_decay_episodes, std::max(1, job.train_episodes * 6 / 10));
-  rl::DqnAgent agent(rl::parse_algo(job.algorithm), agent_config, game.observation_size(),
+  const AgentView view = agent_view(agent_config);
+  const AgentGame agent_game(game, view);
+  rl::DqnAgent agent(rl::parse_algo(job.algorithm), agent_config, agent_game.observation_size(),
                      game.num_distinct_actions(), job.seed);
-  rl::Trainer trainer(game, agent, job.seed);
+  rl::Trainer trainer(agent_game, agent, job.seed);
   const int every = std::max(1, job.train_episodes / kCurvePoints);
   *curve = nlohmann::json::array();
   curve->push_back({{"episode", 0},
-                    {"test_return", rl::greedy_return(game, agent, kCurveEpisodes, job.seed,
-                                                      Stream::kTestEpisode)}});
+                    {"test_return", curve_return(game, agent.online(), view, job.algorithm,
+                                                 job.seed)}});
   for (int e = 0; e < job.train_episodes; ++e) {
     trainer.run_episode(e);
     if ((e + 1) % every == 0 || e + 1 == job.train_episodes) {
       curve->push_back({{"episode", e + 1},
-                        {"test_return", rl::greedy_return(game, agent, kCurveEpisodes, job.seed,
-                                                          Stream::kTestEpisode)}});
+                        {"test_return", curve_return(game, agent.online(), view, job.algorithm,
+                                                     job.seed)}});
     }
   }
-  return std::make_unique<rl::QPolicy>(agent.online(), job.algorithm);
+  return std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm);
 }
 
 }  // namespace
