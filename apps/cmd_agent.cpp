@@ -1,4 +1,4 @@
-// `uavnav train` and `uavnav evaluate`: the learning agents (docs/parts/rl.md).
+// `uavnav train` and `uavnav evaluate`: the learning agents (docs/agents.md).
 #include <unistd.h>
 
 #include <cstdint>

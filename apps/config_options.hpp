@@ -1,6 +1,6 @@
 // The options every command that takes a configuration shares: --config FILE and
 // --set KEY=VALUE (repeatable). Precedence: built-in defaults, then the file, then each
-// --set in command-line order; the result is validated (docs/parts/config.md).
+// --set in command-line order; the result is validated (docs/config.md).
 #pragma once
 
 #include <CLI/CLI.hpp>

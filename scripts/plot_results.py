@@ -93,7 +93,7 @@ def plot_training_curves(out_dir):
         ax.plot(episodes, means, **st)
         ax.fill_between(episodes, lows, highs, color=st.get("color"), alpha=0.2, linewidth=0)
     ax.set_xlabel("Training episodes")
-    ax.set_ylabel("Test return (mean; band: min-max over seeds)")
+    ax.set_ylabel("Test return (band: min-max over seeds)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     save(fig, out_dir, "training_curves")

@@ -1,5 +1,5 @@
 // The UAV-BS relay environment: slot dynamics of Sections III-V as model-notes fixes them.
-// The slot order and every definition are documented in docs/parts/env.md.
+// The slot order and every definition are documented in docs/model.md.
 #include "uavnav/env/uav_env.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Trajectory graph generation (model-notes, "Geometry and scenario"); docs/parts/env.md.
+// Trajectory graph generation (model-notes, "Geometry and scenario"); docs/model.md.
 #include <algorithm>
 #include <cmath>
 #include <numeric>

@@ -1,6 +1,6 @@
 // TOML/JSON serialisation, overrides and validation of Config. The schema in config_io.cpp is
 // the single list of keys: name ("section.key"), type, allowed range and a one-line
-// description; everything here derives from it. docs/parts/config.md describes the rules.
+// description; everything here derives from it. docs/config.md describes the rules.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// Policies without learning (docs/parts/policies.md): random, random-safe, stay, greedy and
+// Policies without learning (docs/model.md): random, random-safe, stay, greedy and
 // patrol. All are deterministic given the episode seed passed to begin_episode.
 #pragma once
 
@@ -70,7 +70,7 @@ class GreedyPolicy : public Policy {
   double last_best_reward_ = 0.0;
 };
 
-// A fixed patrol built from the graph and the start points alone (docs/parts/policies.md).
+// A fixed patrol built from the graph and the start points alone (docs/model.md).
 // At the first slot the non-b points are split into one region per UAV: each UAV's first
 // flight to b is the shortest path through the fewest points other UAVs visit; points it
 // visits alone become its region, points two UAVs visit nobody's; then the UAV with the

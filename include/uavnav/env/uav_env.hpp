@@ -1,6 +1,6 @@
 // The UAV-BS relay environment of Sections III-V (OpenSpiel-style Game/State, game.hpp).
 // UavGame is immutable: config, trajectory graph and per-scenario tables. UavState is one
-// episode. The slot order and every definition are in docs/parts/env.md:
+// episode. The slot order and every definition are in docs/model.md:
 //   1. each UAV flies its move (propulsion energy, eqs. 9-11, via energy::fly_slot);
 //   2. device buffers gain device_rate_bps * slot_s (capped at device_buffer_bits);
 //   3. uplink at the new positions (eqs. 1-5): max-SNR association among UAVs within
@@ -163,7 +163,7 @@ class UavState final : public State {
   double normalised_aoi(int p) const;  // current, eq. (13) / aoi_ref_slots, capped at 1
   double mean_normalised_aoi() const;  // over points with devices, b excluded
   const StepRecord& last_step() const { return record_; }
-  // Metrics of the slots played so far (definitions: docs/parts/env.md).
+  // Metrics of the slots played so far (definitions: docs/model.md).
   EpisodeMetrics metrics() const;
 
  private:

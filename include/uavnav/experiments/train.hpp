@@ -1,6 +1,6 @@
 // Training and evaluating the agents on the UAV environment (`uavnav train`, `uavnav
 // evaluate`): composes env::UavGame with rl::DqnAgent / rl::Trainer, writes the model
-// directory, checkpoints and resumes. docs/parts/rl.md describes the directory and files.
+// directory, checkpoints and resumes. docs/agents.md describes the directory and files.
 #pragma once
 
 #include <cstdint>

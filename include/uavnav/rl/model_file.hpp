@@ -1,4 +1,4 @@
-// The agent file format (docs/parts/rl.md, "Model file format"), version 1:
+// The agent file format (docs/agents.md, "Model file format"), version 1:
 //
 //   offset  size  field
 //   0       8     magic "UAVNAVQN"

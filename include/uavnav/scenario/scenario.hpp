@@ -1,6 +1,6 @@
 // Scenario generation: the trajectory graph (fixed per training run, drawn from a graph seed)
 // and the per-episode layout (IoT devices and UAV start points, drawn from an episode seed).
-// See docs/parts/env.md and shared/design/model-notes.md ("Geometry and scenario").
+// See docs/model.md and shared/design/model-notes.md ("Geometry and scenario").
 #pragma once
 
 #include <cstdint>
