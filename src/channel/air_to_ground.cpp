@@ -7,29 +7,9 @@
 #include <string>
 
 #include "uavnav/channel/units.hpp"
+#include "uavnav/core/require.hpp"
 
 namespace uavnav::channel {
-namespace {
-
-[[noreturn]] void fail(const char* name, double value, const char* allowed) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s = %.17g: must be %s", name, value, allowed);
-  throw std::invalid_argument(buf);
-}
-
-void require_nonneg(const char* name, double value) {
-  if (!std::isfinite(value) || value < 0.0) fail(name, value, "finite and >= 0");
-}
-
-void require_positive(const char* name, double value) {
-  if (!std::isfinite(value) || value <= 0.0) fail(name, value, "finite and > 0");
-}
-
-void require_finite(const char* name, double value) {
-  if (!std::isfinite(value)) fail(name, value, "finite");
-}
-
-}  // namespace
 
 double elevation_angle_deg(double height_m, double ground_distance_m) {
   require_nonneg("height_m", height_m);
@@ -74,7 +54,7 @@ double sinr(double signal_w, double interference_w, double noise_w) {
   require_nonneg("signal_w", signal_w);
   require_nonneg("interference_w", interference_w);
   require_nonneg("noise_w", noise_w);
-  if (interference_w + noise_w <= 0.0) fail("interference_w + noise_w", 0.0, "> 0");
+  if (interference_w + noise_w <= 0.0) fail_argument("interference_w + noise_w", 0.0, "> 0");
   return signal_w / (interference_w + noise_w);  // eq. (4)
 }
 
@@ -91,12 +71,13 @@ double uplink_rate_bps(double sinr_linear, double subchannel_bandwidth_hz,
 int associate_max_sinr(std::span<const double> sinr_by_uav,
                        std::span<const std::uint8_t> eligible) {
   if (sinr_by_uav.size() != eligible.size()) {
-    fail("eligible.size()", static_cast<double>(eligible.size()), "equal to sinr_by_uav.size()");
+    fail_argument("eligible.size()", static_cast<double>(eligible.size()),
+                  "equal to sinr_by_uav.size()");
   }
   int best = -1;
   for (std::size_t k = 0; k < sinr_by_uav.size(); ++k) {
     if (eligible[k] == 0) continue;
-    if (std::isnan(sinr_by_uav[k])) fail("sinr_by_uav[k]", sinr_by_uav[k], "a number");
+    if (std::isnan(sinr_by_uav[k])) fail_argument("sinr_by_uav[k]", sinr_by_uav[k], "a number");
     // Strict > keeps the lowest index on ties.
     if (best < 0 || sinr_by_uav[k] > sinr_by_uav[static_cast<std::size_t>(best)]) {
       best = static_cast<int>(k);
@@ -107,7 +88,7 @@ int associate_max_sinr(std::span<const double> sinr_by_uav,
 
 UplinkBudget uplink_budget(double height_m, double ground_distance_m, const UplinkConfig& uplink,
                            int num_devices) {
-  if (num_devices < 1) fail("num_devices", num_devices, ">= 1");
+  if (num_devices < 1) fail_argument("num_devices", num_devices, ">= 1");
   require_positive("bandwidth_hz", uplink.bandwidth_hz);
   require_finite("tx_power_dbm", uplink.tx_power_dbm);
   require_finite("noise_dbm", uplink.noise_dbm);

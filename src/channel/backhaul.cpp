@@ -7,29 +7,9 @@
 #include <stdexcept>
 
 #include "uavnav/channel/units.hpp"
+#include "uavnav/core/require.hpp"
 
 namespace uavnav::channel {
-namespace {
-
-[[noreturn]] void fail(const char* name, double value, const char* allowed) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s = %.17g: must be %s", name, value, allowed);
-  throw std::invalid_argument(buf);
-}
-
-void require_nonneg(const char* name, double value) {
-  if (!std::isfinite(value) || value < 0.0) fail(name, value, "finite and >= 0");
-}
-
-void require_positive(const char* name, double value) {
-  if (!std::isfinite(value) || value <= 0.0) fail(name, value, "finite and > 0");
-}
-
-void require_finite(const char* name, double value) {
-  if (!std::isfinite(value)) fail(name, value, "finite");
-}
-
-}  // namespace
 
 double friis_received_power_w(double tx_power_w, double gain_tx_dbi, double gain_rx_dbi,
                               double distance_m, double carrier_freq_hz) {

@@ -6,29 +6,14 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "uavnav/core/require.hpp"
+
 namespace uavnav::energy {
-namespace {
-
-[[noreturn]] void fail(const char* name, double value, const char* allowed) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s = %.17g: must be %s", name, value, allowed);
-  throw std::invalid_argument(buf);
-}
-
-void require_positive(const char* name, double value) {
-  if (!std::isfinite(value) || value <= 0.0) fail(name, value, "finite and > 0");
-}
-
-void require_nonneg(const char* name, double value) {
-  if (!std::isfinite(value) || value < 0.0) fail(name, value, "finite and >= 0");
-}
-
-}  // namespace
 
 double fixed_wing_power_w(double speed_mps, double accel_mps2, const PropulsionConfig& prop) {
   // The k2/v term diverges at v = 0: a fixed-wing UAV cannot hover.
   require_positive("speed_mps", speed_mps);
-  if (!std::isfinite(accel_mps2)) fail("accel_mps2", accel_mps2, "finite");
+  if (!std::isfinite(accel_mps2)) fail_argument("accel_mps2", accel_mps2, "finite");
   require_positive("gravity_mps2", prop.gravity_mps2);
   const double accel_g = accel_mps2 / prop.gravity_mps2;
   // E_prop of eq. (11): k1 v^3 + (k2 / v)(1 + a^2 / g^2).

@@ -418,7 +418,7 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     // The first interpreter that has matplotlib: the user's python3, then Debian's, which
     // scripts/bootstrap.sh provides with python3-matplotlib.
     std::string python;
-    for (const std::string candidate : {options.python, std::string("/usr/bin/python3")}) {
+    for (const std::string& candidate : {options.python, std::string("/usr/bin/python3")}) {
       const std::string probe = candidate + " -c 'import matplotlib' >/dev/null 2>&1";
       if (std::system(probe.c_str()) == 0) {
         python = candidate;

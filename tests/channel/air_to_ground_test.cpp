@@ -15,34 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "support/reference.hpp"
 #include "uavnav/channel/units.hpp"
 #include "uavnav/core/config.hpp"
 
 namespace uavnav::channel {
 namespace {
 
-constexpr double kRelTol = 1e-12;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-void ExpectRel(double actual, double expected, const std::string& what) {
-  if (expected == 0.0) {
-    EXPECT_EQ(actual, 0.0) << what;
-  } else {
-    EXPECT_NEAR(actual, expected, kRelTol * std::fabs(expected)) << what;
-  }
-}
-
-// Message of the std::invalid_argument that fn throws, or "" when it does not throw.
-template <typename Fn>
-std::string InvalidArgumentMessage(Fn fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using uavnav::testing::ExpectRel;
+using uavnav::testing::InvalidArgumentMessage;
+using uavnav::testing::kInf;
+using uavnav::testing::kNaN;
+using uavnav::testing::kRelTol;
 
 struct ElevationCase {
   double height_m, ground_distance_m, elevation_deg;

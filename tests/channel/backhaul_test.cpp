@@ -13,32 +13,18 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/reference.hpp"
 #include "uavnav/channel/units.hpp"
 #include "uavnav/core/config.hpp"
 
 namespace uavnav::channel {
 namespace {
 
-constexpr double kRelTol = 1e-12;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-void ExpectRel(double actual, double expected, const std::string& what) {
-  if (expected == 0.0) {
-    EXPECT_EQ(actual, 0.0) << what;
-  } else {
-    EXPECT_NEAR(actual, expected, kRelTol * std::fabs(expected)) << what;
-  }
-}
-
-template <typename Fn>
-std::string InvalidArgumentMessage(Fn fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using uavnav::testing::ExpectRel;
+using uavnav::testing::InvalidArgumentMessage;
+using uavnav::testing::kInf;
+using uavnav::testing::kNaN;
+using uavnav::testing::kRelTol;
 
 struct FriisCase {
   double tx_power_w, gain_tx_dbi, gain_rx_dbi, distance_m, carrier_freq_hz, received_w;

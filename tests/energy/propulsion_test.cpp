@@ -14,34 +14,20 @@
 #include <stdexcept>
 #include <string>
 
+#include "support/reference.hpp"
 #include "uavnav/core/config.hpp"
 
 namespace uavnav::energy {
 namespace {
 
-constexpr double kRelTol = 1e-12;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using uavnav::testing::ExpectRel;
+using uavnav::testing::InvalidArgumentMessage;
+using uavnav::testing::kInf;
+using uavnav::testing::kNaN;
+using uavnav::testing::kRelTol;
+
 // (k2 / (3 k1))^(1/4) for the defaults, from the reference script.
 constexpr double kLoiter = 29.999400029998200;
-
-void ExpectRel(double actual, double expected, const std::string& what) {
-  if (expected == 0.0) {
-    EXPECT_EQ(actual, 0.0) << what;
-  } else {
-    EXPECT_NEAR(actual, expected, kRelTol * std::fabs(expected)) << what;
-  }
-}
-
-template <typename Fn>
-std::string InvalidArgumentMessage(Fn fn) {
-  try {
-    fn();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
 
 struct PowerCase {
   double speed_mps, accel_mps2, power_w;

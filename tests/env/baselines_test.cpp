@@ -202,11 +202,15 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
           // Longest first flight to b: the slots until every UAV is on its cycle.
           for (const auto& path : policy.approaches()) {
             longest_approach = std::max(longest_approach, static_cast<int>(path.size()));
-            if (!path.empty()) EXPECT_EQ(path.back(), b);
+            if (!path.empty()) {
+              EXPECT_EQ(path.back(), b);
+            }
           }
           // Every cycle starts after b and ends at b.
           for (const auto& cycle : policy.cycles()) {
-            if (!cycle.empty()) EXPECT_EQ(cycle.back(), b);
+            if (!cycle.empty()) {
+              EXPECT_EQ(cycle.back(), b);
+            }
           }
           first = false;
         }
@@ -219,7 +223,9 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
       }
       // Each UAV with a region returns to b more than once in 60 slots.
       for (int u = 0; u < game.num_uavs(); ++u) {
-        if (!policy.assigned_points()[u].empty()) EXPECT_GE(b_visits[u], 2) << "uav " << u;
+        if (!policy.assigned_points()[u].empty()) {
+          EXPECT_GE(b_visits[u], 2) << "uav " << u;
+        }
       }
       // (15) can break only on the first flights to b, when start points block the way.
       EXPECT_LE(last_violation_slot, longest_approach + 1);
@@ -228,7 +234,9 @@ TEST(PatrolPolicy, PartitionsPointsAndVisitsThemReturningToBs) {
         ++clean_episodes;
         EXPECT_TRUE(regions_cover_all);
         // Small graphs: one cycle per region fits in the horizon, so every point is covered.
-        if (points <= 10) EXPECT_EQ(m.uncovered_points, 0.0) << points << " " << episode;
+        if (points <= 10) {
+          EXPECT_EQ(m.uncovered_points, 0.0) << points << " " << episode;
+        }
       }
     }
   }
@@ -257,7 +265,9 @@ TEST(PatrolPolicy, FollowsItsPlanSlotBySlot) {
       const int t = state->time_slot();
       state->apply_action(a);
       for (int u = 0; u < game.num_uavs(); ++u) {
-        if (state->uav_alive(u)) EXPECT_EQ(state->uav_point(u), expected[u][t]) << u << " " << t;
+        if (state->uav_alive(u)) {
+          EXPECT_EQ(state->uav_point(u), expected[u][t]) << u << " " << t;
+        }
       }
     }
   }

@@ -424,8 +424,9 @@ TEST(UavEnvTest, ObservationSizesAndRange) {
     }
     s->observation(obs);
     EXPECT_FLOAT_EQ(obs[9], 0.5f);  // b's x / area
-    if (g == &rich)                 // t / T at the end (earlier than T when all batteries ran out)
+    if (g == &rich) {               // t / T at the end (earlier than T when all batteries ran out)
       EXPECT_FLOAT_EQ(obs.back(), static_cast<float>(s->time_slot() / 60.0));
+    }
   }
 }
 
