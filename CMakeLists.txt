@@ -16,7 +16,9 @@ option(UAVNAV_WITH_MPI "Use MPI for cluster runs when it is found" ON)
 # No -march=native and no -ffast-math: results must be byte-identical across machines.
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(UAVNAV_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # -O1: cheaper to compile than -O3 on a 2-core CI machine; fast enough to run the suite.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
