@@ -27,13 +27,9 @@ struct TrainArgs {
 };
 
 void run_train(const TrainArgs& args) {
-  ConfigOptions options = args.config;
-  if (args.points > 0) {
-    options.overrides.push_back("scenario.num_points=" + std::to_string(args.points));
-  }
   experiments::TrainOptions o;
   o.algo = args.algo;
-  o.config = options.build();
+  o.config = args.config.build(args.points);
   o.episodes = args.episodes;
   o.seed = args.seed;
   o.out_dir = args.out;

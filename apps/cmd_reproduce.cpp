@@ -44,8 +44,7 @@ void register_reproduce_commands(CLI::App& app) {
   reproduce->callback([] {
     reproduce_options.experiments = split_commas(experiment_list);
     reproduce_options.progress_bar = ::isatty(2) != 0;
-    const int status =
-        experiments::reproduce(reproduce_options, experiments::run_reproduction_job);
+    const int status = experiments::reproduce(reproduce_options, experiments::run_reproduction_job);
     if (status != 0) throw CLI::RuntimeError(status);
   });
 

@@ -58,10 +58,7 @@ void register_scenario_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON instead of a readable summary");
   add_config_options(cmd, args->config);
   cmd->callback([args]() {
-    ConfigOptions options = args->config;
-    if (args->points > 0)
-      options.overrides.push_back("scenario.num_points=" + std::to_string(args->points));
-    const Config config = options.build();
+    const Config config = args->config.build(args->points);
     const scenario::TrajectoryGraph graph = scenario::generate_graph(config, args->seed);
     const scenario::EpisodeLayout layout =
         scenario::draw_episode(graph, config, derive_seed(args->seed, Stream::kTestEpisode, 0));

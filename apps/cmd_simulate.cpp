@@ -22,11 +22,7 @@ struct SimulateArgs {
 };
 
 void run_simulate(const SimulateArgs& args) {
-  ConfigOptions options = args.config;
-  if (args.points > 0) {
-    options.overrides.push_back("scenario.num_points=" + std::to_string(args.points));
-  }
-  const Config config = options.build();
+  const Config config = args.config.build(args.points);
   const experiments::SimulateReport report =
       experiments::simulate(config, args.policy, args.episodes, args.seed);
   std::cout << (args.json ? experiments::simulate_report_json(report)

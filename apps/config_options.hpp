@@ -17,6 +17,8 @@ struct ConfigOptions {
 
   // make_config(path, overrides); throws ConfigError (exit status 2).
   Config build() const;
+  // The same, with a command's --points applied last as scenario.num_points (0: none).
+  Config build(int num_points) const;
 };
 
 // Adds --config and --set to `command`; `options` must outlive the parse.
