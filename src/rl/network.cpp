@@ -76,6 +76,12 @@ void hidden_forward(const Mlp& net, std::vector<Eigen::MatrixXf>& act, int last,
   }
 }
 
+// d[i] <- d[i] where a[i] > 0, else 0 (relu'), over `size` contiguous entries: a plain loop
+// that the compiler vectorises, where Eigen's select() here stays scalar.
+void relu_mask(const float* a, float* d, Eigen::Index size) {
+  for (Eigen::Index i = 0; i < size; ++i) d[i] = a[i] > 0.0f ? d[i] : 0.0f;
+}
+
 }  // namespace
 
 void forward(const Mlp& net, Workspace& ws, int n) {
@@ -111,16 +117,27 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
   gb.setZero();
   const auto w = net.weight(last);
   const auto& h = ws.act_[last];
-  for (int j = 0; j < n; ++j) {
-    const int a = actions[j];
-    gw.row(a) += g[j] * h.col(j).transpose();
-    gb[a] += g[j];
-    if (last > 0) {
-      // dL/dz of the top hidden layer: relu'(z) = [h > 0].
-      ws.delta_[last - 1].col(j) =
-          (h.col(j).array() > 0.0f).select(g[j] * w.row(a).transpose().array(), 0.0f);
+  // Row a_j of dW gets g_j h_j^T, j ascending. Walked one column of dW at a time, which
+  // stays in L1 where a walk along the strided rows does not; the per-element sums are the
+  // same, so are the bits.
+  const Eigen::Index outputs = sizes[last + 1];
+  const Eigen::Index hidden = sizes[last];
+  for (Eigen::Index k = 0; k < hidden; ++k) {
+    float* gw_col = gw.data() + k * outputs;
+    for (int j = 0; j < n; ++j) gw_col[actions[j]] += g[j] * h(k, j);
+  }
+  if (last > 0) {
+    // dL/dz of the top hidden layer: g_j W(a_j, :)^T where relu'(z) = [h > 0], else 0.
+    for (int j = 0; j < n; ++j) {
+      const float* w_row = w.data() + actions[j];
+      const float* h_col = h.col(j).data();
+      float* d_col = ws.delta_[last - 1].col(j).data();
+      for (Eigen::Index k = 0; k < hidden; ++k) {
+        d_col[k] = h_col[k] > 0.0f ? g[j] * w_row[k * outputs] : 0.0f;
+      }
     }
   }
+  for (int j = 0; j < n; ++j) gb[actions[j]] += g[j];
   // Hidden layers, top down: dW_l = delta_l act_l^T, db_l = sum_j delta_l.
   for (int l = last - 1; l >= 0; --l) {
     const auto delta = ws.delta_[l].leftCols(n);
@@ -131,7 +148,7 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
     if (l > 0) {
       auto below = ws.delta_[l - 1].leftCols(n);
       below.noalias() = net.weight(l).transpose() * delta;
-      below = (ws.act_[l].leftCols(n).array() > 0.0f).select(below.array(), 0.0f);
+      relu_mask(ws.act_[l].data(), below.data(), below.size());  // leftCols: contiguous
     }
   }
 }

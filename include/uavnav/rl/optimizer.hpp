@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "uavnav/rl/adam_kernel.hpp"
+
 namespace uavnav::rl {
 
 enum class OptimizerKind { kSgd, kAdam };
@@ -41,6 +43,7 @@ class Optimizer {
   OptimizerKind kind_;
   double lr_;
   double momentum_;
+  detail::SimdLevel simd_level_;  // widest Adam kernel this CPU runs (same bits at any width)
   OptimizerState state_;
 };
 
