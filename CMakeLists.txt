@@ -35,7 +35,7 @@ endif()
 file(GLOB_RECURSE UAVNAV_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(uavnav_lib STATIC ${UAVNAV_SOURCES})
 # Its vector kernels must give the bits of its scalar one: no fused multiply-add.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/rl/adam_kernel.cpp PROPERTIES
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/rl/simd_kernels.cpp PROPERTIES
                             COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(uavnav_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                                       PRIVATE ${PROJECT_SOURCE_DIR}/src)

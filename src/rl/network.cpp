@@ -5,6 +5,7 @@
 
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/rl/simd_kernels.hpp"
 
 namespace uavnav::rl {
 
@@ -86,6 +87,16 @@ void relu_mask(const float* a, float* d, Eigen::Index size) {
 
 void forward(const Mlp& net, Workspace& ws, int n) {
   const int last = net.num_layers() - 1;
+  if (n == 1) {
+    // One state (acting, bootstrap values): the dispatched kernel, same bits as below.
+    const detail::SimdLevel level = detail::best_simd_level();
+    for (int l = 0; l <= last; ++l) {
+      detail::dense_forward(level, net.weight(l).data(), net.bias(l).data(), ws.act_[l].data(),
+                            ws.act_[l + 1].data(), net.layer_sizes()[l + 1],
+                            net.layer_sizes()[l], l < last);
+    }
+    return;
+  }
   hidden_forward(net, ws.act_, last, n);
   auto out = ws.act_[last + 1].leftCols(n);
   out.noalias() = net.weight(last) * ws.act_[last].leftCols(n);

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "uavnav/core/error.hpp"
-#include "uavnav/rl/adam_kernel.hpp"
+#include "uavnav/rl/simd_kernels.hpp"
 
 namespace uavnav::rl {
 
@@ -42,7 +42,7 @@ void Optimizer::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad) {
   // theta <- theta - lr/(1-b1^t) * m / (sqrt(v)/sqrt(1-b2^t) + eps).
   // Not Eigen's array sqrt: under EIGEN_FAST_MATH (its default) that is an rsqrt
   // approximation, which differs between CPU vendors. The kernel's IEEE-exact operations give
-  // the same bits on every CPU, at whatever vector width this one runs (adam_kernel.hpp).
+  // the same bits on every CPU, at whatever vector width this one runs (simd_kernels.hpp).
   state_.beta1_pow *= kBeta1;
   state_.beta2_pow *= kBeta2;
   detail::AdamCoefficients c{};

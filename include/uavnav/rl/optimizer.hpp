@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "uavnav/rl/adam_kernel.hpp"
+#include "uavnav/rl/simd_kernels.hpp"
 
 namespace uavnav::rl {
 

@@ -1,13 +1,15 @@
-// The Adam kernel's versions (scalar, SSE2, AVX, AVX-512) give bit-identical parameters and
-// moments, so a trained model does not depend on the CPU it was trained on; and the
-// dispatched update matches a double-precision Adam at lengths that use the vector body and
-// the scalar tail.
-#include "uavnav/rl/adam_kernel.hpp"
+// The SIMD kernels' versions (scalar, SSE2, AVX, AVX-512) give bit-identical results, so a
+// trained model does not depend on the CPU it was trained on: Adam's parameters and moments,
+// and a dense layer's outputs for one state, which also equal Eigen's product bit for bit.
+// The dispatched Adam update matches a double-precision Adam across vector body and tail.
+#include "uavnav/rl/simd_kernels.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <limits>
 #include <vector>
 
@@ -107,11 +109,77 @@ TEST(AdamKernel, OptimizerMatchesDoubleAdamAcrossTheVectorBodyAndTail) {
   }
 }
 
-TEST(AdamKernel, RefusesALevelThisCpuCannotRun) {
+// Shapes: below and above every vector width and the 8-vector block, the paper's layers, our
+// 138-input layer (Eigen sums columns in blocks of 16 from 128 columns), and a tall layer
+// (blocks of 4 once a column is 32,000 bytes).
+const std::pair<int, int> kDenseShapes[] = {{1, 1},     {3, 5},     {13, 7},    {17, 30},
+                                            {100, 13},  {100, 16},  {100, 100}, {125, 100},
+                                            {100, 138}, {130, 129}, {257, 200}, {8100, 130}};
+
+struct DenseCase {
+  Eigen::MatrixXf w;
+  Eigen::VectorXf b, x;
+};
+
+DenseCase random_dense(int rows, int cols, std::uint64_t seed) {
+  Rng rng(seed);
+  DenseCase c{Eigen::MatrixXf(rows, cols), Eigen::VectorXf(rows), Eigen::VectorXf(cols)};
+  for (Eigen::Index i = 0; i < c.w.size(); ++i) c.w.data()[i] = float(rng.uniform(-1, 1));
+  for (int i = 0; i < rows; ++i) c.b[i] = float(rng.uniform(-0.5, 0.5));
+  for (int j = 0; j < cols; ++j) c.x[j] = j % 5 == 0 ? 0.0f : float(rng.uniform(-1, 1));
+  return c;
+}
+
+bool same_bits(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+TEST(DenseKernel, EveryVectorWidthGivesTheScalarBits) {
+  for (const auto& [rows, cols] : kDenseShapes) {
+    const DenseCase c = random_dense(rows, cols, 1000 + rows + cols);
+    for (const bool relu : {false, true}) {
+      Eigen::VectorXf reference(rows);
+      detail::dense_forward(SimdLevel::kScalar, c.w.data(), c.b.data(), c.x.data(),
+                            reference.data(), rows, cols, relu);
+      for (const SimdLevel level : detail::supported_simd_levels()) {
+        Eigen::VectorXf y = Eigen::VectorXf::Constant(rows, -7.0f);
+        detail::dense_forward(level, c.w.data(), c.b.data(), c.x.data(), y.data(), rows, cols,
+                              relu);
+        EXPECT_TRUE(same_bits(y, reference)) << detail::simd_level_name(level) << " " << rows
+                                             << " x " << cols << " relu " << relu;
+      }
+    }
+  }
+}
+
+// The batched path (network.cpp) uses Eigen's product; one state must get the same bits, so
+// that acting and bootstrap values do not depend on which path computed them. Eigen uses a
+// coefficient-wise product below rows + cols + 1 = 20, which the network's layers never are.
+TEST(DenseKernel, MatchesEigensProductBitForBit) {
+  for (const auto& [rows, cols] : kDenseShapes) {
+    if (rows + cols + 1 < 20) continue;
+    const DenseCase c = random_dense(rows, cols, 2000 + rows + cols);
+    Eigen::MatrixXf eigen(rows, 2);
+    eigen.leftCols(1).noalias() = c.w * c.x;
+    const Eigen::VectorXf linear = eigen.col(0) + c.b;
+    const Eigen::VectorXf relu = linear.cwiseMax(0.0f);
+    Eigen::VectorXf y(rows);
+    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(),
+                          y.data(), rows, cols, false);
+    EXPECT_TRUE(same_bits(y, linear)) << rows << " x " << cols;
+    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(),
+                          y.data(), rows, cols, true);
+    EXPECT_TRUE(same_bits(y, relu)) << rows << " x " << cols << " relu";
+  }
+}
+
+TEST(SimdKernels, RefuseALevelThisCpuCannotRun) {
   const auto levels = detail::supported_simd_levels();
   if (levels.back() == SimdLevel::kAvx512) GTEST_SKIP() << "this CPU runs every level";
   float x = 0.0f;
   EXPECT_THROW(detail::adam_update(SimdLevel::kAvx512, coefficients(1), &x, &x, &x, &x, 1),
+               std::invalid_argument);
+  EXPECT_THROW(detail::dense_forward(SimdLevel::kAvx512, &x, &x, &x, &x, 1, 1, false),
                std::invalid_argument);
 }
 
