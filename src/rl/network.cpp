@@ -92,8 +92,8 @@ void forward(const Mlp& net, Workspace& ws, int n) {
     const detail::SimdLevel level = detail::best_simd_level();
     for (int l = 0; l <= last; ++l) {
       detail::dense_forward(level, net.weight(l).data(), net.bias(l).data(), ws.act_[l].data(),
-                            ws.act_[l + 1].data(), net.layer_sizes()[l + 1],
-                            net.layer_sizes()[l], l < last);
+                            ws.act_[l + 1].data(), net.layer_sizes()[l + 1], net.layer_sizes()[l],
+                            l < last);
     }
     return;
   }

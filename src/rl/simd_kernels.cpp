@@ -49,7 +49,7 @@ void adam_sse2(const AdamCoefficients& c, float* p, float* m, float* v, const fl
 }
 
 __attribute__((target("avx"))) void adam_avx(const AdamCoefficients& c, float* p, float* m,
-                                              float* v, const float* g, Index n) {
+                                             float* v, const float* g, Index n) {
   const __m256 b1 = _mm256_set1_ps(c.beta1), c1 = _mm256_set1_ps(c.one_minus_beta1);
   const __m256 b2 = _mm256_set1_ps(c.beta2), c2 = _mm256_set1_ps(c.one_minus_beta2);
   const __m256 step = _mm256_set1_ps(c.step_size);
@@ -74,9 +74,8 @@ __attribute__((target("avx"))) void adam_avx(const AdamCoefficients& c, float* p
 // -Wmaybe-uninitialized reports; the mask is all ones, so that value is never read.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-__attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, float* p,
-                                                     float* m, float* v, const float* g,
-                                                     Index n) {
+__attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, float* p, float* m,
+                                                    float* v, const float* g, Index n) {
   const __m512 b1 = _mm512_set1_ps(c.beta1), c1 = _mm512_set1_ps(c.one_minus_beta1);
   const __m512 b2 = _mm512_set1_ps(c.beta2), c2 = _mm512_set1_ps(c.one_minus_beta2);
   const __m512 step = _mm512_set1_ps(c.step_size);
@@ -99,7 +98,6 @@ __attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, f
 #pragma GCC diagnostic pop
 #endif
 
-
 // ---- dense_forward: the reference scalar loop, then the vector versions. Those keep 8
 // vectors of rows in flight per pass over the columns, so that 8 independent sums hide the
 // add latency; AVX and AVX-512 mask the vectors past the last row (masked loads do not touch
@@ -120,8 +118,8 @@ Index column_block(Index rows, Index cols) {
   return rows * static_cast<Index>(sizeof(float)) < 32000 ? 16 : 4;
 }
 
-void dense_scalar(const float* w, const float* b, const float* x, float* y, Index rows,
-                  Index cols, bool relu) {
+void dense_scalar(const float* w, const float* b, const float* x, float* y, Index rows, Index cols,
+                  bool relu) {
   const Index block = column_block(rows, cols);
   for (Index i = 0; i < rows; ++i) {
     float sum = 0.0f;
@@ -138,8 +136,8 @@ void dense_scalar(const float* w, const float* b, const float* x, float* y, Inde
 constexpr int kVectors = 8;  // accumulators in flight
 
 // Rows [begin, rows), fewer than kVectors * 4: columns outermost, one sum per row.
-void dense_tail(const float* w, const float* b, const float* x, float* y, Index begin,
-                Index rows, Index cols, bool relu) {
+void dense_tail(const float* w, const float* b, const float* x, float* y, Index begin, Index rows,
+                Index cols, bool relu) {
   float sum[kVectors * 4] = {};
   float acc[kVectors * 4];
   const Index count = rows - begin;
@@ -155,8 +153,8 @@ void dense_tail(const float* w, const float* b, const float* x, float* y, Index 
   for (Index r = 0; r < count; ++r) y[begin + r] = dense_output(sum[r], b[begin + r], relu);
 }
 
-void dense_sse2(const float* w, const float* b, const float* x, float* y, Index rows,
-                Index cols, bool relu) {
+void dense_sse2(const float* w, const float* b, const float* x, float* y, Index rows, Index cols,
+                bool relu) {
   constexpr Index kLanes = 4;
   const Index block = column_block(rows, cols);
   Index i = 0;
@@ -184,7 +182,7 @@ void dense_sse2(const float* w, const float* b, const float* x, float* y, Index 
 }
 
 __attribute__((target("avx"))) void dense_avx(const float* w, const float* b, const float* x,
-                                               float* y, Index rows, Index cols, bool relu) {
+                                              float* y, Index rows, Index cols, bool relu) {
   constexpr Index kLanes = 8;
   const Index block = column_block(rows, cols);
   // Loading 8 entries from kMaskTable + 8 - k gives k leading all-ones lanes (AVX has no
@@ -208,8 +206,8 @@ __attribute__((target("avx"))) void dense_avx(const float* w, const float* b, co
         const __m256 xj = _mm256_set1_ps(x[j]);
         const float* col = w + j * rows + i;
         for (int r = 0; r < kVectors; ++r) {
-          acc[r] = _mm256_add_ps(
-              acc[r], _mm256_mul_ps(_mm256_maskload_ps(col + offset[r], mask[r]), xj));
+          acc[r] = _mm256_add_ps(acc[r],
+                                 _mm256_mul_ps(_mm256_maskload_ps(col + offset[r], mask[r]), xj));
         }
       }
       for (int r = 0; r < kVectors; ++r) sum[r] = _mm256_add_ps(acc[r], sum[r]);
@@ -224,9 +222,8 @@ __attribute__((target("avx"))) void dense_avx(const float* w, const float* b, co
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // _mm512_max_ps, as above
-__attribute__((target("avx512f"))) void dense_avx512(const float* w, const float* b,
-                                                      const float* x, float* y, Index rows,
-                                                      Index cols, bool relu) {
+__attribute__((target("avx512f"))) void dense_avx512(const float* w, const float* b, const float* x,
+                                                     float* y, Index rows, Index cols, bool relu) {
   constexpr Index kLanes = 16;
   const Index block = column_block(rows, cols);
   for (Index i = 0; i < rows; i += kVectors * kLanes) {

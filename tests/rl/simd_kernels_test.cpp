@@ -9,8 +9,8 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstring>
-#include <utility>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "uavnav/core/random.hpp"
@@ -57,7 +57,8 @@ AdamCoefficients coefficients(int t) {
 }
 
 bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
 TEST(AdamKernel, EveryVectorWidthGivesTheScalarBits) {
@@ -76,8 +77,8 @@ TEST(AdamKernel, EveryVectorWidthGivesTheScalarBits) {
     for (const SimdLevel level : levels) {
       AdamArrays a = random_arrays(n, 100 + n);
       for (int t = 1; t <= 3; ++t) {
-        detail::adam_update(level, coefficients(t), a.p.data(), a.m.data(), a.v.data(),
-                            a.g.data(), n);
+        detail::adam_update(level, coefficients(t), a.p.data(), a.m.data(), a.v.data(), a.g.data(),
+                            n);
       }
       const char* name = detail::simd_level_name(level);
       EXPECT_TRUE(same_bits(a.p, reference.p)) << name << " params, n " << n;
@@ -145,8 +146,8 @@ TEST(DenseKernel, EveryVectorWidthGivesTheScalarBits) {
         Eigen::VectorXf y = Eigen::VectorXf::Constant(rows, -7.0f);
         detail::dense_forward(level, c.w.data(), c.b.data(), c.x.data(), y.data(), rows, cols,
                               relu);
-        EXPECT_TRUE(same_bits(y, reference)) << detail::simd_level_name(level) << " " << rows
-                                             << " x " << cols << " relu " << relu;
+        EXPECT_TRUE(same_bits(y, reference))
+            << detail::simd_level_name(level) << " " << rows << " x " << cols << " relu " << relu;
       }
     }
   }
@@ -164,11 +165,11 @@ TEST(DenseKernel, MatchesEigensProductBitForBit) {
     const Eigen::VectorXf linear = eigen.col(0) + c.b;
     const Eigen::VectorXf relu = linear.cwiseMax(0.0f);
     Eigen::VectorXf y(rows);
-    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(),
-                          y.data(), rows, cols, false);
+    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(), y.data(),
+                          rows, cols, false);
     EXPECT_TRUE(same_bits(y, linear)) << rows << " x " << cols;
-    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(),
-                          y.data(), rows, cols, true);
+    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(), y.data(),
+                          rows, cols, true);
     EXPECT_TRUE(same_bits(y, relu)) << rows << " x " << cols << " relu";
   }
 }

@@ -78,7 +78,7 @@ struct AgentConfig {
   int hidden_units = 100;            // of 100 nodes
   double gamma = 0.7;                // discount factor (Table II)
   std::string optimizer = "adam";    // "adam" or "sgd"
-  double learning_rate = 1e-4;      // Adam step; chosen on seeds 1-3, checked on 4-6 (docs/agents.md)
+  double learning_rate = 1e-4;       // step size (docs/agents.md: chosen on seeds 1-3)
   double momentum = 0.0;             // SGD momentum
   std::string loss = "huber";        // "huber" or "mse"
   int replay_capacity = 200;         // M (Sec. VI)
