@@ -1,5 +1,6 @@
 #include "uavnav/rl/network.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -61,20 +62,38 @@ Workspace::Workspace(const Mlp& net, int max_batch) : max_batch_(max_batch) {
   for (std::size_t l = 1; l + 1 < sizes.size(); ++l) {
     delta_.push_back(Eigen::MatrixXf::Zero(sizes[l], max_batch));
   }
+  Eigen::Index largest_weight = 0;
+  for (std::size_t l = 1; l + 1 < sizes.size(); ++l) {
+    largest_weight = std::max<Eigen::Index>(largest_weight, Eigen::Index{sizes[l]} * sizes[l + 1]);
+  }
+  transposed_ = Eigen::VectorXf::Zero(largest_weight);
   selected_ = Eigen::VectorXf::Zero(max_batch);
   selected_grad_ = Eigen::VectorXf::Zero(max_batch);
 }
 
 namespace {
 
+// out(:, 0:n) = W_l in(:, 0:n) + b_l, then ReLU when `relu`; the product is detail::gemm,
+// so one state and a batch give the same bits.
+void dense_layer(const Mlp& net, int l, const Eigen::MatrixXf& in, Eigen::MatrixXf& out, int n,
+                 bool relu) {
+  const Eigen::Index rows = net.layer_sizes()[l + 1];
+  const Eigen::Index cols = net.layer_sizes()[l];
+  detail::gemm(detail::best_simd_level(),
+               {net.weight(l).data(), rows, in.data(), 1, cols, out.data(), rows, rows, n, cols});
+  const float* b = net.bias(l).data();
+  for (int j = 0; j < n; ++j) {
+    float* y = out.col(j).data();
+    for (Eigen::Index i = 0; i < rows; ++i) {
+      const float v = y[i] + b[i];
+      y[i] = relu && v < 0.0f ? 0.0f : v;
+    }
+  }
+}
+
 // act_[l+1] = relu(W_l act_[l] + b_l) for the hidden layers 0..last-1.
 void hidden_forward(const Mlp& net, std::vector<Eigen::MatrixXf>& act, int last, int n) {
-  for (int l = 0; l < last; ++l) {
-    auto out = act[l + 1].leftCols(n);
-    out.noalias() = net.weight(l) * act[l].leftCols(n);
-    const auto b = net.bias(l);
-    out = (out.colwise() + b).cwiseMax(0.0f);
-  }
+  for (int l = 0; l < last; ++l) dense_layer(net, l, act[l], act[l + 1], n, true);
 }
 
 // d[i] <- d[i] where a[i] > 0, else 0 (relu'), over `size` contiguous entries: a plain loop
@@ -87,20 +106,8 @@ void relu_mask(const float* a, float* d, Eigen::Index size) {
 
 void forward(const Mlp& net, Workspace& ws, int n) {
   const int last = net.num_layers() - 1;
-  if (n == 1) {
-    // One state (acting, bootstrap values): the dispatched kernel, same bits as below.
-    const detail::SimdLevel level = detail::best_simd_level();
-    for (int l = 0; l <= last; ++l) {
-      detail::dense_forward(level, net.weight(l).data(), net.bias(l).data(), ws.act_[l].data(),
-                            ws.act_[l + 1].data(), net.layer_sizes()[l + 1], net.layer_sizes()[l],
-                            l < last);
-    }
-    return;
-  }
   hidden_forward(net, ws.act_, last, n);
-  auto out = ws.act_[last + 1].leftCols(n);
-  out.noalias() = net.weight(last) * ws.act_[last].leftCols(n);
-  out.colwise() += net.bias(last);
+  dense_layer(net, last, ws.act_[last], ws.act_[last + 1], n, false);
 }
 
 void forward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int> actions) {
@@ -150,15 +157,22 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
   }
   for (int j = 0; j < n; ++j) gb[actions[j]] += g[j];
   // Hidden layers, top down: dW_l = delta_l act_l^T, db_l = sum_j delta_l.
+  const detail::SimdLevel level = detail::best_simd_level();
   for (int l = last - 1; l >= 0; --l) {
     const auto delta = ws.delta_[l].leftCols(n);
     Eigen::Map<Eigen::MatrixXf> gwl(grad.data() + net.weight_offset(l), sizes[l + 1], sizes[l]);
     Eigen::Map<Eigen::VectorXf> gbl(grad.data() + net.bias_offset(l), sizes[l + 1]);
-    gwl.noalias() = delta * ws.act_[l].leftCols(n).transpose();
+    const Eigen::Index out = sizes[l + 1];
+    const Eigen::Index in = sizes[l];
+    // dW_l(i, k) = sum_j delta(i, j) act_l(k, j): B = act_l^T, read through its strides.
+    detail::gemm(level, {delta.data(), out, ws.act_[l].data(), in, 1, gwl.data(), out, out, in, n});
     gbl.noalias() = delta.rowwise().sum();
     if (l > 0) {
+      // delta_{l-1} = W_l^T delta_l; the kernel reads A by columns, so W_l^T is copied first.
+      Eigen::Map<Eigen::MatrixXf> wt(ws.transposed_.data(), in, out);
+      wt.noalias() = net.weight(l).transpose();
       auto below = ws.delta_[l - 1].leftCols(n);
-      below.noalias() = net.weight(l).transpose() * delta;
+      detail::gemm(level, {wt.data(), in, delta.data(), 1, out, below.data(), in, in, n, out});
       relu_mask(ws.act_[l].data(), below.data(), below.size());  // leftCols: contiguous
     }
   }

@@ -98,165 +98,146 @@ __attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, f
 #pragma GCC diagnostic pop
 #endif
 
-// ---- dense_forward: the reference scalar loop, then the vector versions. Those keep 8
-// vectors of rows in flight per pass over the columns, so that 8 independent sums hide the
-// add latency; AVX and AVX-512 mask the vectors past the last row (masked loads do not touch
-// memory in masked lanes), SSE2 leaves the last rows to dense_tail. max(0, y) with the zero
-// first is std::max(y, 0), i.e. y < 0 ? 0 : y: maxps returns its second operand unless the
-// first is larger.
+// ---- gemm: C = A B with one sum per element, kk ascending from 0 (gemm_scalar is the
+// reference). The vector versions compute R vectors of rows by 4 columns of C at a time
+// (R * 4 accumulators in registers), reusing each loaded vector of A for 4 columns; AVX and
+// AVX-512 mask the vectors past row m (masked lanes touch no memory), SSE2 leaves the last
+// m % 4 rows to the scalar loop.
 
-float dense_output(float sum, float bias, bool relu) {
-  const float out = sum + bias;
-  return relu && out < 0.0f ? 0.0f : out;
-}
-
-// Eigen 3.4's column-major GEMV sums the columns in blocks (GeneralMatrixVector.h), each
-// block's sum added to the result: y = 0; per block, y = (sum over the block) + y. We keep
-// its blocking so that a state's Q-values are the bits Eigen's product gives.
-Index column_block(Index rows, Index cols) {
-  if (cols < 128) return cols > 0 ? cols : 1;
-  return rows * static_cast<Index>(sizeof(float)) < 32000 ? 16 : 4;
-}
-
-void dense_scalar(const float* w, const float* b, const float* x, float* y, Index rows, Index cols,
-                  bool relu) {
-  const Index block = column_block(rows, cols);
-  for (Index i = 0; i < rows; ++i) {
-    float sum = 0.0f;
-    for (Index j0 = 0; j0 < cols; j0 += block) {
+void gemm_scalar(const GemmArgs& g, Index row_begin) {
+  for (Index j = 0; j < g.n; ++j) {
+    for (Index i = row_begin; i < g.m; ++i) {
       float acc = 0.0f;
-      for (Index j = j0; j < std::min(j0 + block, cols); ++j) acc = acc + w[i + j * rows] * x[j];
-      sum = acc + sum;
+      for (Index kk = 0; kk < g.k; ++kk) {
+        acc = acc + g.a[i + kk * g.lda] * g.b[kk * g.b_row_stride + j * g.b_col_stride];
+      }
+      g.c[i + j * g.ldc] = acc;
     }
-    y[i] = dense_output(sum, b[i], relu);
   }
 }
 
 #if UAVNAV_X86
-constexpr int kVectors = 8;  // accumulators in flight
-
-// Rows [begin, rows), fewer than kVectors * 4: columns outermost, one sum per row.
-void dense_tail(const float* w, const float* b, const float* x, float* y, Index begin, Index rows,
-                Index cols, bool relu) {
-  float sum[kVectors * 4] = {};
-  float acc[kVectors * 4];
-  const Index count = rows - begin;
-  const Index block = column_block(rows, cols);
-  for (Index j0 = 0; j0 < cols; j0 += block) {
-    for (Index r = 0; r < count; ++r) acc[r] = 0.0f;
-    for (Index j = j0; j < std::min(j0 + block, cols); ++j) {
-      const float* col = w + j * rows + begin;
-      for (Index r = 0; r < count; ++r) acc[r] = acc[r] + col[r] * x[j];
-    }
-    for (Index r = 0; r < count; ++r) sum[r] = acc[r] + sum[r];
+// One block: rows at a + off[r] (R vectors, lanes masked by Mask), columns j..j+C-1.
+#define UAVNAV_GEMM_MICRO(NAME, TARGET, V, MASK, ZERO, LOAD, SET1, ADD, MUL, STORE)            \
+  template <int R, int C>                                                                      \
+  TARGET inline __attribute__((always_inline)) void NAME(const GemmArgs& g, Index j,           \
+                                                         const MASK* mask, const Index* off) { \
+    V acc[R][C];                                                                               \
+    for (int r = 0; r < R; ++r)                                                                \
+      for (int q = 0; q < C; ++q) acc[r][q] = ZERO();                                          \
+    const float* b = g.b + j * g.b_col_stride;                                                 \
+    for (Index kk = 0; kk < g.k; ++kk) {                                                       \
+      V av[R];                                                                                 \
+      for (int r = 0; r < R; ++r) av[r] = LOAD(g.a + kk * g.lda + off[r], mask[r]);            \
+      for (int q = 0; q < C; ++q) {                                                            \
+        const V bv = SET1(b[kk * g.b_row_stride + q * g.b_col_stride]);                        \
+        for (int r = 0; r < R; ++r) acc[r][q] = ADD(acc[r][q], MUL(av[r], bv));                \
+      }                                                                                        \
+    }                                                                                          \
+    for (int q = 0; q < C; ++q)                                                                \
+      for (int r = 0; r < R; ++r) STORE(g.c + (j + q) * g.ldc + off[r], mask[r], acc[r][q]);   \
   }
-  for (Index r = 0; r < count; ++r) y[begin + r] = dense_output(sum[r], b[begin + r], relu);
-}
 
-void dense_sse2(const float* w, const float* b, const float* x, float* y, Index rows, Index cols,
-                bool relu) {
+struct NoMask {};
+#define UAVNAV_SSE2_LOAD(p, m) _mm_loadu_ps(p)
+#define UAVNAV_SSE2_STORE(p, m, v) _mm_storeu_ps(p, v)
+#define UAVNAV_AVX_LOAD(p, m) _mm256_maskload_ps(p, m)
+#define UAVNAV_AVX_STORE(p, m, v) _mm256_maskstore_ps(p, m, v)
+#define UAVNAV_AVX512_LOAD(p, m) _mm512_maskz_loadu_ps(m, p)
+#define UAVNAV_AVX512_STORE(p, m, v) _mm512_mask_storeu_ps(p, m, v)
+#define UAVNAV_NO_TARGET
+UAVNAV_GEMM_MICRO(micro_sse2, UAVNAV_NO_TARGET, __m128, NoMask, _mm_setzero_ps, UAVNAV_SSE2_LOAD,
+                  _mm_set1_ps, _mm_add_ps, _mm_mul_ps, UAVNAV_SSE2_STORE)
+UAVNAV_GEMM_MICRO(micro_avx, __attribute__((target("avx"))), __m256, __m256i, _mm256_setzero_ps,
+                  UAVNAV_AVX_LOAD, _mm256_set1_ps, _mm256_add_ps, _mm256_mul_ps, UAVNAV_AVX_STORE)
+UAVNAV_GEMM_MICRO(micro_avx512, __attribute__((target("avx512f"))), __m512, __mmask16,
+                  _mm512_setzero_ps, UAVNAV_AVX512_LOAD, _mm512_set1_ps, _mm512_add_ps,
+                  _mm512_mul_ps, UAVNAV_AVX512_STORE)
+
+// Column blocks of 4, then single columns, for one block of rows.
+#define UAVNAV_GEMM_COLUMNS(MICRO, R)                        \
+  Index j = 0;                                               \
+  for (; j + 4 <= g.n; j += 4) MICRO<R, 4>(g, j, mask, off); \
+  for (; j < g.n; ++j) MICRO<R, 1>(g, j, mask, off);
+
+void gemm_sse2(const GemmArgs& g) {
+  constexpr int kR = 2;  // 8 accumulators of the 16 xmm registers
   constexpr Index kLanes = 4;
-  const Index block = column_block(rows, cols);
-  Index i = 0;
-  for (; i + kVectors * kLanes <= rows; i += kVectors * kLanes) {
-    __m128 sum[kVectors], acc[kVectors];
-    for (int r = 0; r < kVectors; ++r) sum[r] = _mm_setzero_ps();
-    for (Index j0 = 0; j0 < cols; j0 += block) {
-      for (int r = 0; r < kVectors; ++r) acc[r] = _mm_setzero_ps();
-      for (Index j = j0; j < std::min(j0 + block, cols); ++j) {
-        const __m128 xj = _mm_set1_ps(x[j]);
-        const float* col = w + j * rows + i;
-        for (int r = 0; r < kVectors; ++r) {
-          acc[r] = _mm_add_ps(acc[r], _mm_mul_ps(_mm_loadu_ps(col + r * kLanes), xj));
-        }
-      }
-      for (int r = 0; r < kVectors; ++r) sum[r] = _mm_add_ps(acc[r], sum[r]);
-    }
-    for (int r = 0; r < kVectors; ++r) {
-      __m128 out = _mm_add_ps(sum[r], _mm_loadu_ps(b + i + r * kLanes));
-      if (relu) out = _mm_max_ps(_mm_setzero_ps(), out);
-      _mm_storeu_ps(y + i + r * kLanes, out);
-    }
+  const NoMask mask[kR] = {};
+  Index i0 = 0;
+  for (; i0 + kR * kLanes <= g.m; i0 += kR * kLanes) {
+    const Index off[kR] = {i0, i0 + kLanes};
+    UAVNAV_GEMM_COLUMNS(micro_sse2, kR)
   }
-  dense_tail(w, b, x, y, i, rows, cols, relu);
+  for (; i0 + kLanes <= g.m; i0 += kLanes) {
+    const Index off[1] = {i0};
+    UAVNAV_GEMM_COLUMNS(micro_sse2, 1)
+  }
+  gemm_scalar(g, i0);
 }
 
-__attribute__((target("avx"))) void dense_avx(const float* w, const float* b, const float* x,
-                                              float* y, Index rows, Index cols, bool relu) {
+// One state (n = 1) has no columns to reuse a vector of A for, so it takes more rows at once.
+template <int kR>
+__attribute__((target("avx"))) void gemm_avx_rows(const GemmArgs& g) {
   constexpr Index kLanes = 8;
-  const Index block = column_block(rows, cols);
-  // Loading 8 entries from kMaskTable + 8 - k gives k leading all-ones lanes (AVX has no
-  // integer compare to build them).
+  // 8 entries from kMaskTable + 8 - k: k leading all-ones lanes (AVX has no integer compare).
   static const std::int32_t kMaskTable[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
                                               0,  0,  0,  0,  0,  0,  0,  0};
-  for (Index i = 0; i < rows; i += kVectors * kLanes) {
-    __m256i mask[kVectors];
-    Index offset[kVectors];  // of vector r from row i; 0 where no lane is active
-    for (int r = 0; r < kVectors; ++r) {
-      const Index left = rows - i - r * kLanes;
+  for (Index i0 = 0; i0 < g.m; i0 += kR * kLanes) {
+    __m256i mask[kR];
+    Index off[kR];  // where vector r starts; i0 where no lane is active (nothing is read)
+    for (int r = 0; r < kR; ++r) {
+      const Index left = g.m - i0 - r * kLanes;
       const int active = static_cast<int>(left < 0 ? 0 : left > kLanes ? kLanes : left);
       mask[r] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMaskTable + 8 - active));
-      offset[r] = active > 0 ? r * kLanes : 0;
+      off[r] = active > 0 ? i0 + r * kLanes : i0;
     }
-    __m256 sum[kVectors], acc[kVectors];
-    for (int r = 0; r < kVectors; ++r) sum[r] = _mm256_setzero_ps();
-    for (Index j0 = 0; j0 < cols; j0 += block) {
-      for (int r = 0; r < kVectors; ++r) acc[r] = _mm256_setzero_ps();
-      for (Index j = j0; j < std::min(j0 + block, cols); ++j) {
-        const __m256 xj = _mm256_set1_ps(x[j]);
-        const float* col = w + j * rows + i;
-        for (int r = 0; r < kVectors; ++r) {
-          acc[r] = _mm256_add_ps(acc[r],
-                                 _mm256_mul_ps(_mm256_maskload_ps(col + offset[r], mask[r]), xj));
-        }
-      }
-      for (int r = 0; r < kVectors; ++r) sum[r] = _mm256_add_ps(acc[r], sum[r]);
-    }
-    for (int r = 0; r < kVectors; ++r) {
-      __m256 out = _mm256_add_ps(sum[r], _mm256_maskload_ps(b + i + offset[r], mask[r]));
-      if (relu) out = _mm256_max_ps(_mm256_setzero_ps(), out);
-      _mm256_maskstore_ps(y + i + offset[r], mask[r], out);
-    }
+    UAVNAV_GEMM_COLUMNS(micro_avx, kR)
   }
 }
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // _mm512_max_ps, as above
-__attribute__((target("avx512f"))) void dense_avx512(const float* w, const float* b, const float* x,
-                                                     float* y, Index rows, Index cols, bool relu) {
-  constexpr Index kLanes = 16;
-  const Index block = column_block(rows, cols);
-  for (Index i = 0; i < rows; i += kVectors * kLanes) {
-    __mmask16 mask[kVectors];
-    Index offset[kVectors];
-    for (int r = 0; r < kVectors; ++r) {
-      const Index left = rows - i - r * kLanes;
-      const int active = static_cast<int>(left < 0 ? 0 : left > kLanes ? kLanes : left);
-      mask[r] = static_cast<__mmask16>((1u << active) - 1u);
-      offset[r] = active > 0 ? r * kLanes : 0;
-    }
-    __m512 sum[kVectors], acc[kVectors];
-    for (int r = 0; r < kVectors; ++r) sum[r] = _mm512_setzero_ps();
-    for (Index j0 = 0; j0 < cols; j0 += block) {
-      for (int r = 0; r < kVectors; ++r) acc[r] = _mm512_setzero_ps();
-      for (Index j = j0; j < std::min(j0 + block, cols); ++j) {
-        const __m512 xj = _mm512_set1_ps(x[j]);
-        const float* col = w + j * rows + i;
-        for (int r = 0; r < kVectors; ++r) {
-          acc[r] = _mm512_add_ps(
-              acc[r], _mm512_mul_ps(_mm512_maskz_loadu_ps(mask[r], col + offset[r]), xj));
-        }
-      }
-      for (int r = 0; r < kVectors; ++r) sum[r] = _mm512_add_ps(acc[r], sum[r]);
-    }
-    for (int r = 0; r < kVectors; ++r) {
-      __m512 out = _mm512_add_ps(sum[r], _mm512_maskz_loadu_ps(mask[r], b + i + offset[r]));
-      if (relu) out = _mm512_max_ps(_mm512_setzero_ps(), out);
-      _mm512_mask_storeu_ps(y + i + offset[r], mask[r], out);
-    }
+__attribute__((target("avx"))) void gemm_avx(const GemmArgs& g) {
+  // 2 x 4 or 4 x 1 accumulators of the 16 ymm registers.
+  if (g.n == 1) {
+    gemm_avx_rows<4>(g);
+  } else {
+    gemm_avx_rows<2>(g);
   }
 }
-#pragma GCC diagnostic pop
+
+template <int kR>
+__attribute__((target("avx512f"))) void gemm_avx512_rows(const GemmArgs& g) {
+  constexpr Index kLanes = 16;
+  for (Index i0 = 0; i0 < g.m; i0 += kR * kLanes) {
+    __mmask16 mask[kR];
+    Index off[kR];
+    for (int r = 0; r < kR; ++r) {
+      const Index left = g.m - i0 - r * kLanes;
+      const int active = static_cast<int>(left < 0 ? 0 : left > kLanes ? kLanes : left);
+      mask[r] = static_cast<__mmask16>((1u << active) - 1u);
+      off[r] = active > 0 ? i0 + r * kLanes : i0;
+    }
+    UAVNAV_GEMM_COLUMNS(micro_avx512, kR)
+  }
+}
+
+__attribute__((target("avx512f"))) void gemm_avx512(const GemmArgs& g) {
+  // 4 x 4 or 8 x 1 accumulators of the 32 zmm registers.
+  if (g.n == 1) {
+    gemm_avx512_rows<8>(g);
+  } else {
+    gemm_avx512_rows<4>(g);
+  }
+}
+#undef UAVNAV_GEMM_COLUMNS
+#undef UAVNAV_GEMM_MICRO
+#undef UAVNAV_SSE2_LOAD
+#undef UAVNAV_SSE2_STORE
+#undef UAVNAV_AVX_LOAD
+#undef UAVNAV_AVX_STORE
+#undef UAVNAV_AVX512_LOAD
+#undef UAVNAV_AVX512_STORE
+#undef UAVNAV_NO_TARGET
 #endif
 
 std::vector<SimdLevel> detect_levels() {
@@ -328,22 +309,22 @@ void adam_update(SimdLevel level, const AdamCoefficients& c, float* params, floa
   }
 }
 
-void dense_forward(SimdLevel level, const float* w, const float* b, const float* x, float* y,
-                   std::ptrdiff_t rows, std::ptrdiff_t cols, bool relu) {
-  require_supported(level, "dense_forward");
+void gemm(SimdLevel level, const GemmArgs& args) {
+  require_supported(level, "gemm");
+  if (args.m <= 0 || args.n <= 0) return;
   switch (level) {
     case SimdLevel::kScalar:
-      dense_scalar(w, b, x, y, rows, cols, relu);
+      gemm_scalar(args, 0);
       return;
 #if UAVNAV_X86
     case SimdLevel::kSse2:
-      dense_sse2(w, b, x, y, rows, cols, relu);
+      gemm_sse2(args);
       return;
     case SimdLevel::kAvx:
-      dense_avx(w, b, x, y, rows, cols, relu);
+      gemm_avx(args);
       return;
     case SimdLevel::kAvx512:
-      dense_avx512(w, b, x, y, rows, cols, relu);
+      gemm_avx512(args);
       return;
 #endif
     default:

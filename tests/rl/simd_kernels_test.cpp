@@ -1,12 +1,11 @@
 // The SIMD kernels' versions (scalar, SSE2, AVX, AVX-512) give bit-identical results, so a
 // trained model does not depend on the CPU it was trained on: Adam's parameters and moments,
-// and a dense layer's outputs for one state, which also equal Eigen's product bit for bit.
-// The dispatched Adam update matches a double-precision Adam across vector body and tail.
+// and the layers' matrix products. Both also match double-precision references, and a
+// product's column does not depend on the rest of the batch.
 #include "uavnav/rl/simd_kernels.hpp"
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Core>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -110,67 +109,89 @@ TEST(AdamKernel, OptimizerMatchesDoubleAdamAcrossTheVectorBodyAndTail) {
   }
 }
 
-// Shapes: below and above every vector width and the 8-vector block, the paper's layers, our
-// 138-input layer (Eigen sums columns in blocks of 16 from 128 columns), and a tall layer
-// (blocks of 4 once a column is 32,000 bytes).
-const std::pair<int, int> kDenseShapes[] = {{1, 1},     {3, 5},     {13, 7},    {17, 30},
-                                            {100, 13},  {100, 16},  {100, 100}, {125, 100},
-                                            {100, 138}, {130, 129}, {257, 200}, {8100, 130}};
+// (m, n, k): below and above every vector width and row block, the update's products
+// (forward 100 x 32 x {13, 16, 138, 100}, dW 100 x {13, 100} x 32, W^T delta 100 x 32 x 100),
+// one state (n = 1) and the output layer (125 rows).
+struct GemmShape {
+  int m, n, k;
+};
+const GemmShape kGemmShapes[] = {{1, 1, 1},     {3, 5, 2},      {7, 3, 9},      {17, 6, 30},
+                                 {100, 32, 13}, {100, 32, 16},  {100, 32, 138}, {100, 32, 100},
+                                 {100, 13, 32}, {100, 100, 32}, {125, 1, 100},  {125, 32, 100},
+                                 {130, 7, 129}, {257, 5, 64}};
 
-struct DenseCase {
-  Eigen::MatrixXf w;
-  Eigen::VectorXf b, x;
+struct GemmCase {
+  std::vector<float> a, b, c;
+  detail::GemmArgs args;
 };
 
-DenseCase random_dense(int rows, int cols, std::uint64_t seed) {
+// A column-major m x k; B stored k x n column-major, or (transposed) n x k column-major.
+GemmCase random_gemm(const GemmShape& s, bool transposed_b, std::uint64_t seed) {
   Rng rng(seed);
-  DenseCase c{Eigen::MatrixXf(rows, cols), Eigen::VectorXf(rows), Eigen::VectorXf(cols)};
-  for (Eigen::Index i = 0; i < c.w.size(); ++i) c.w.data()[i] = float(rng.uniform(-1, 1));
-  for (int i = 0; i < rows; ++i) c.b[i] = float(rng.uniform(-0.5, 0.5));
-  for (int j = 0; j < cols; ++j) c.x[j] = j % 5 == 0 ? 0.0f : float(rng.uniform(-1, 1));
-  return c;
+  GemmCase g;
+  g.a.resize(std::size_t(s.m) * s.k);
+  g.b.resize(std::size_t(s.k) * s.n);
+  g.c.assign(std::size_t(s.m) * s.n, -7.0f);
+  for (auto& x : g.a) x = float(rng.uniform(-1, 1));
+  for (std::size_t i = 0; i < g.b.size(); ++i) {
+    g.b[i] = i % 7 == 0 ? 0.0f : float(rng.uniform(-1, 1));  // ReLU-like zeros
+  }
+  g.args = {
+      g.a.data(), s.m, g.b.data(), transposed_b ? s.n : 1, transposed_b ? 1 : s.k, g.c.data(), s.m,
+      s.m,        s.n, s.k};
+  return g;
 }
 
-bool same_bits(const Eigen::VectorXf& a, const Eigen::VectorXf& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-}
-
-TEST(DenseKernel, EveryVectorWidthGivesTheScalarBits) {
-  for (const auto& [rows, cols] : kDenseShapes) {
-    const DenseCase c = random_dense(rows, cols, 1000 + rows + cols);
-    for (const bool relu : {false, true}) {
-      Eigen::VectorXf reference(rows);
-      detail::dense_forward(SimdLevel::kScalar, c.w.data(), c.b.data(), c.x.data(),
-                            reference.data(), rows, cols, relu);
+TEST(GemmKernel, EveryVectorWidthGivesTheScalarBits) {
+  for (const GemmShape& s : kGemmShapes) {
+    for (const bool transposed_b : {false, true}) {
+      GemmCase reference = random_gemm(s, transposed_b, 1000 + s.m + s.n + s.k);
+      detail::gemm(SimdLevel::kScalar, reference.args);
       for (const SimdLevel level : detail::supported_simd_levels()) {
-        Eigen::VectorXf y = Eigen::VectorXf::Constant(rows, -7.0f);
-        detail::dense_forward(level, c.w.data(), c.b.data(), c.x.data(), y.data(), rows, cols,
-                              relu);
-        EXPECT_TRUE(same_bits(y, reference))
-            << detail::simd_level_name(level) << " " << rows << " x " << cols << " relu " << relu;
+        GemmCase g = random_gemm(s, transposed_b, 1000 + s.m + s.n + s.k);
+        detail::gemm(level, g.args);
+        EXPECT_TRUE(same_bits(g.c, reference.c))
+            << detail::simd_level_name(level) << " " << s.m << " x " << s.n << " x " << s.k
+            << (transposed_b ? " B^T" : "");
       }
     }
   }
 }
 
-// The batched path (network.cpp) uses Eigen's product; one state must get the same bits, so
-// that acting and bootstrap values do not depend on which path computed them. Eigen uses a
-// coefficient-wise product below rows + cols + 1 = 20, which the network's layers never are.
-TEST(DenseKernel, MatchesEigensProductBitForBit) {
-  for (const auto& [rows, cols] : kDenseShapes) {
-    if (rows + cols + 1 < 20) continue;
-    const DenseCase c = random_dense(rows, cols, 2000 + rows + cols);
-    Eigen::MatrixXf eigen(rows, 2);
-    eigen.leftCols(1).noalias() = c.w * c.x;
-    const Eigen::VectorXf linear = eigen.col(0) + c.b;
-    const Eigen::VectorXf relu = linear.cwiseMax(0.0f);
-    Eigen::VectorXf y(rows);
-    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(), y.data(),
-                          rows, cols, false);
-    EXPECT_TRUE(same_bits(y, linear)) << rows << " x " << cols;
-    detail::dense_forward(detail::best_simd_level(), c.w.data(), c.b.data(), c.x.data(), y.data(),
-                          rows, cols, true);
-    EXPECT_TRUE(same_bits(y, relu)) << rows << " x " << cols << " relu";
+TEST(GemmKernel, MatchesADoubleReference) {
+  for (const GemmShape& s : kGemmShapes) {
+    GemmCase g = random_gemm(s, false, 2000 + s.m);
+    detail::gemm(detail::best_simd_level(), g.args);
+    for (int j = 0; j < s.n; ++j) {
+      for (int i = 0; i < s.m; ++i) {
+        double exact = 0.0;
+        for (int kk = 0; kk < s.k; ++kk) exact += double(g.a[i + kk * s.m]) * g.b[kk + j * s.k];
+        // float32 sums of k products of magnitude <= 1: |error| <= k * 2^-24 * k.
+        ASSERT_NEAR(g.c[i + j * s.m], exact, 6e-8 * s.k * s.k + 1e-7)
+            << s.m << " x " << s.n << " x " << s.k << " at (" << i << ", " << j << ")";
+      }
+    }
+  }
+}
+
+// What lets acting (one state) and the update (a batch) agree: column j of C is the same
+// bits whether computed alone or with the others.
+TEST(GemmKernel, AColumnDoesNotDependOnTheBatch) {
+  for (const GemmShape& s : kGemmShapes) {
+    GemmCase batch = random_gemm(s, false, 3000 + s.m);
+    detail::gemm(detail::best_simd_level(), batch.args);
+    for (int j = 0; j < s.n; ++j) {
+      std::vector<float> column(s.m, -7.0f);
+      detail::GemmArgs one = batch.args;
+      one.b = batch.b.data() + std::size_t(j) * s.k;
+      one.c = column.data();
+      one.n = 1;
+      detail::gemm(detail::best_simd_level(), one);
+      const std::vector<float> expected(batch.c.begin() + std::size_t(j) * s.m,
+                                        batch.c.begin() + std::size_t(j + 1) * s.m);
+      EXPECT_TRUE(same_bits(column, expected))
+          << s.m << " x " << s.n << " x " << s.k << " col " << j;
+    }
   }
 }
 
@@ -180,7 +201,7 @@ TEST(SimdKernels, RefuseALevelThisCpuCannotRun) {
   float x = 0.0f;
   EXPECT_THROW(detail::adam_update(SimdLevel::kAvx512, coefficients(1), &x, &x, &x, &x, 1),
                std::invalid_argument);
-  EXPECT_THROW(detail::dense_forward(SimdLevel::kAvx512, &x, &x, &x, &x, 1, 1, false),
+  EXPECT_THROW(detail::gemm(SimdLevel::kAvx512, {&x, 1, &x, 1, 1, &x, 1, 1, 1, 1}),
                std::invalid_argument);
 }
 

@@ -77,6 +77,7 @@ class Workspace {
   int max_batch_;
   std::vector<Eigen::MatrixXf> act_;    // act_[0] input, act_[l] output of layer l
   std::vector<Eigen::MatrixXf> delta_;  // dL/dz of hidden layer l (sizes_[l+1] x max_batch)
+  Eigen::VectorXf transposed_;          // W_l^T for backward_selected (largest l >= 1)
   Eigen::VectorXf selected_;
   Eigen::VectorXf selected_grad_;
 };

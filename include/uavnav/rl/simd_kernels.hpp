@@ -1,6 +1,7 @@
-// The two inner loops that dominate what Eigen's SSE2 build leaves on the table: Adam's
-// element-wise update and the one-state forward pass of a dense layer (action selection and
-// bootstrap values). One version per instruction set, chosen at run time. Every version
+// The inner loops of the DQN update and of acting: Adam's element-wise update and the matrix
+// products of the network's layers (Eigen's would be SSE2 only, since we build without
+// -march=native, and their summation order depends on the vector width). One version per
+// instruction set, chosen at run time. Every version
 // performs the same IEEE-754 operations (mul, add, sqrt, div, each correctly rounded) in the
 // same order per output element and never fuses a multiply-add (the file is compiled with
 // -ffp-contract=off), so all of them give the same bits: a model trained on a CPU with
@@ -37,11 +38,22 @@ struct AdamCoefficients {
 void adam_update(SimdLevel level, const AdamCoefficients& c, float* params, float* m, float* v,
                  const float* grad, std::ptrdiff_t n);
 
-// One state through a dense layer: y = W x + b, then max(y, 0) when `relu`; W is
-// rows x cols, column-major. Per output i the order is Eigen's column-major GEMV and
-// colwise bias add (the batched path of network.cpp), so both give the same bits:
-// acc = sum_j W(i, j) x(j), j ascending from 0; y = (acc + 0) + b(i); relu as std::max(y, 0).
-void dense_forward(SimdLevel level, const float* w, const float* b, const float* x, float* y,
-                   std::ptrdiff_t rows, std::ptrdiff_t cols, bool relu);
+// C = A B for the network's layers: A is m x k, column-major with leading dimension lda;
+// B(kk, j) = b[kk * b_row_stride + j * b_col_stride] (any layout, so B may be a transpose);
+// C is m x n, column-major with leading dimension ldc. Every element is one sum in a fixed
+// order: acc = 0; for kk = 0, 1, ..., k-1: acc = acc + A(i, kk) B(kk, j); C(i, j) = acc.
+// So a column of C does not depend on the other columns (one state and a batch give the
+// same bits) nor on the vector width.
+struct GemmArgs {
+  const float* a;
+  std::ptrdiff_t lda;
+  const float* b;
+  std::ptrdiff_t b_row_stride;
+  std::ptrdiff_t b_col_stride;
+  float* c;
+  std::ptrdiff_t ldc;
+  std::ptrdiff_t m, n, k;
+};
+void gemm(SimdLevel level, const GemmArgs& args);
 
 }  // namespace uavnav::rl::detail
