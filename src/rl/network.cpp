@@ -118,7 +118,11 @@ void forward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int>
   const auto& h = ws.act_[last];
   for (int j = 0; j < n; ++j) {
     const int a = actions[j];
-    ws.selected_[j] = w.row(a).dot(h.col(j)) + b[a];
+    // The order of detail::gemm (k ascending from 0), so Q(s_j, a_j) here has the bits of
+    // forward()'s output.
+    float acc = 0.0f;
+    for (Eigen::Index k = 0; k < w.cols(); ++k) acc = acc + w(a, k) * h(k, j);
+    ws.selected_[j] = acc + b[a];
   }
 }
 

@@ -70,6 +70,31 @@ TEST(Network, ForwardMatchesReference) {
   for (int j = 0; j < 3; ++j) EXPECT_FLOAT_EQ(ws.selected()[j], ws.output()(actions[j], j));
 }
 
+// Acting and bootstrap values see a state alone, the update sees it in a minibatch: both
+// must give the same bits, on our agents' shape (138 inputs) and the paper's (13).
+TEST(Network, OneStateAndABatchGiveTheSameBits) {
+  for (const int inputs : {13, 138}) {
+    Mlp net({inputs, 100, 100, 125});
+    Workspace batch(net, 32);
+    randomise(net, batch, 32, 21);
+    forward(net, batch, 32);
+    Workspace one(net, 1);
+    std::vector<int> actions(32);
+    for (int j = 0; j < 32; ++j) {
+      one.input().col(0) = batch.input().col(j);
+      forward(net, one, 1);
+      for (int a = 0; a < 125; ++a) {
+        ASSERT_EQ(one.output()(a, 0), batch.output()(a, j)) << inputs << " state " << j;
+      }
+      actions[j] = (7 * j) % 125;
+    }
+    forward_selected(net, batch, 32, actions);
+    for (int j = 0; j < 32; ++j) {
+      EXPECT_EQ(batch.selected()[j], batch.output()(actions[j], j)) << inputs << " state " << j;
+    }
+  }
+}
+
 TEST(Network, ParameterLayoutAndShapes) {
   Mlp net({16, 100, 100, 125});
   EXPECT_EQ(net.num_params(), 16 * 100 + 100 + 100 * 100 + 100 + 100 * 125 + 125);
