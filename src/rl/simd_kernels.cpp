@@ -100,9 +100,9 @@ __attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, f
 
 // ---- gemm: C = A B with one sum per element, kk ascending from 0 (gemm_scalar is the
 // reference). The vector versions compute R vectors of rows by 4 columns of C at a time
-// (R * 4 accumulators in registers), reusing each loaded vector of A for 4 columns; AVX and
-// AVX-512 mask the vectors past row m (masked lanes touch no memory), SSE2 leaves the last
-// m % 4 rows to the scalar loop.
+// (R * 4 accumulators in registers), reusing each loaded vector of A for 4 columns. Only the
+// last vector of a block may be partial: AVX and AVX-512 mask it (masked lanes touch no
+// memory); SSE2 leaves the last m % 4 rows to the scalar loop.
 
 void gemm_scalar(const GemmArgs& g, Index row_begin) {
   for (Index j = 0; j < g.n; ++j) {
@@ -117,89 +117,108 @@ void gemm_scalar(const GemmArgs& g, Index row_begin) {
 }
 
 #if UAVNAV_X86
-// One block: rows at a + off[r] (R vectors, lanes masked by Mask), columns j..j+C-1.
-#define UAVNAV_GEMM_MICRO(NAME, TARGET, V, MASK, ZERO, LOAD, SET1, ADD, MUL, STORE)            \
-  template <int R, int C>                                                                      \
-  TARGET inline __attribute__((always_inline)) void NAME(const GemmArgs& g, Index j,           \
-                                                         const MASK* mask, const Index* off) { \
-    V acc[R][C];                                                                               \
-    for (int r = 0; r < R; ++r)                                                                \
-      for (int q = 0; q < C; ++q) acc[r][q] = ZERO();                                          \
-    const float* b = g.b + j * g.b_col_stride;                                                 \
-    for (Index kk = 0; kk < g.k; ++kk) {                                                       \
-      V av[R];                                                                                 \
-      for (int r = 0; r < R; ++r) av[r] = LOAD(g.a + kk * g.lda + off[r], mask[r]);            \
-      for (int q = 0; q < C; ++q) {                                                            \
-        const V bv = SET1(b[kk * g.b_row_stride + q * g.b_col_stride]);                        \
-        for (int r = 0; r < R; ++r) acc[r][q] = ADD(acc[r][q], MUL(av[r], bv));                \
-      }                                                                                        \
-    }                                                                                          \
-    for (int q = 0; q < C; ++q)                                                                \
-      for (int r = 0; r < R; ++r) STORE(g.c + (j + q) * g.ldc + off[r], mask[r], acc[r][q]);   \
+// NAME_block<R>: rows i0 .. i0 + R * LANES (the last vector masked by `last`), all columns.
+// NAME_tail<R>: NAME_block<nv> for a run-time nv <= R.
+#define UAVNAV_GEMM_KERNELS(NAME, TARGET, V, LANES, MASK, ZERO, LOADU, LOADM, SET1, ADD, MUL, \
+                            STOREU, STOREM)                                                   \
+  template <int R, int C>                                                                     \
+  TARGET inline __attribute__((always_inline)) void NAME##_micro(const GemmArgs& g, Index i0, \
+                                                                 Index j, MASK last) {        \
+    V acc[R][C];                                                                              \
+    for (int r = 0; r < R; ++r)                                                               \
+      for (int q = 0; q < C; ++q) acc[r][q] = ZERO();                                         \
+    const float* b = g.b + j * g.b_col_stride;                                                \
+    for (Index kk = 0; kk < g.k; ++kk) {                                                      \
+      const float* a = g.a + kk * g.lda + i0;                                                 \
+      V av[R];                                                                                \
+      for (int r = 0; r + 1 < R; ++r) av[r] = LOADU(a + r * (LANES));                         \
+      av[R - 1] = LOADM(a + (R - 1) * (LANES), last);                                         \
+      for (int q = 0; q < C; ++q) {                                                           \
+        const V bv = SET1(b[kk * g.b_row_stride + q * g.b_col_stride]);                       \
+        for (int r = 0; r < R; ++r) acc[r][q] = ADD(acc[r][q], MUL(av[r], bv));               \
+      }                                                                                       \
+    }                                                                                         \
+    for (int q = 0; q < C; ++q) {                                                             \
+      float* c = g.c + (j + q) * g.ldc + i0;                                                  \
+      for (int r = 0; r + 1 < R; ++r) STOREU(c + r * (LANES), acc[r][q]);                     \
+      STOREM(c + (R - 1) * (LANES), last, acc[R - 1][q]);                                     \
+    }                                                                                         \
+  }                                                                                           \
+  template <int R>                                                                            \
+  TARGET void NAME##_block(const GemmArgs& g, Index i0, MASK last) {                          \
+    Index j = 0;                                                                              \
+    for (; j + 4 <= g.n; j += 4) NAME##_micro<R, 4>(g, i0, j, last);                          \
+    for (; j < g.n; ++j) NAME##_micro<R, 1>(g, i0, j, last);                                  \
+  }                                                                                           \
+  template <int R>                                                                            \
+  TARGET void NAME##_tail(const GemmArgs& g, Index i0, int nv, MASK last) {                   \
+    if constexpr (R > 0) {                                                                    \
+      if (nv == R) {                                                                          \
+        NAME##_block<R>(g, i0, last);                                                         \
+      } else {                                                                                \
+        NAME##_tail<R - 1>(g, i0, nv, last);                                                  \
+      }                                                                                       \
+    }                                                                                         \
   }
 
 struct NoMask {};
-#define UAVNAV_SSE2_LOAD(p, m) _mm_loadu_ps(p)
-#define UAVNAV_SSE2_STORE(p, m, v) _mm_storeu_ps(p, v)
-#define UAVNAV_AVX_LOAD(p, m) _mm256_maskload_ps(p, m)
-#define UAVNAV_AVX_STORE(p, m, v) _mm256_maskstore_ps(p, m, v)
-#define UAVNAV_AVX512_LOAD(p, m) _mm512_maskz_loadu_ps(m, p)
-#define UAVNAV_AVX512_STORE(p, m, v) _mm512_mask_storeu_ps(p, m, v)
+#define UAVNAV_SSE2_LOADM(p, m) ((void)(m), _mm_loadu_ps(p))
+#define UAVNAV_SSE2_STOREM(p, m, v) ((void)(m), _mm_storeu_ps(p, v))
+#define UAVNAV_AVX_LOADM(p, m) _mm256_maskload_ps(p, m)
+#define UAVNAV_AVX_STOREM(p, m, v) _mm256_maskstore_ps(p, m, v)
+#define UAVNAV_AVX512_LOADM(p, m) _mm512_maskz_loadu_ps(m, p)
+#define UAVNAV_AVX512_STOREM(p, m, v) _mm512_mask_storeu_ps(p, m, v)
 #define UAVNAV_NO_TARGET
-UAVNAV_GEMM_MICRO(micro_sse2, UAVNAV_NO_TARGET, __m128, NoMask, _mm_setzero_ps, UAVNAV_SSE2_LOAD,
-                  _mm_set1_ps, _mm_add_ps, _mm_mul_ps, UAVNAV_SSE2_STORE)
-UAVNAV_GEMM_MICRO(micro_avx, __attribute__((target("avx"))), __m256, __m256i, _mm256_setzero_ps,
-                  UAVNAV_AVX_LOAD, _mm256_set1_ps, _mm256_add_ps, _mm256_mul_ps, UAVNAV_AVX_STORE)
-UAVNAV_GEMM_MICRO(micro_avx512, __attribute__((target("avx512f"))), __m512, __mmask16,
-                  _mm512_setzero_ps, UAVNAV_AVX512_LOAD, _mm512_set1_ps, _mm512_add_ps,
-                  _mm512_mul_ps, UAVNAV_AVX512_STORE)
+UAVNAV_GEMM_KERNELS(sse2, UAVNAV_NO_TARGET, __m128, 4, NoMask, _mm_setzero_ps, _mm_loadu_ps,
+                    UAVNAV_SSE2_LOADM, _mm_set1_ps, _mm_add_ps, _mm_mul_ps, _mm_storeu_ps,
+                    UAVNAV_SSE2_STOREM)
+UAVNAV_GEMM_KERNELS(avx, __attribute__((target("avx"))), __m256, 8, __m256i, _mm256_setzero_ps,
+                    _mm256_loadu_ps, UAVNAV_AVX_LOADM, _mm256_set1_ps, _mm256_add_ps, _mm256_mul_ps,
+                    _mm256_storeu_ps, UAVNAV_AVX_STOREM)
+UAVNAV_GEMM_KERNELS(avx512, __attribute__((target("avx512f"))), __m512, 16, __mmask16,
+                    _mm512_setzero_ps, _mm512_loadu_ps, UAVNAV_AVX512_LOADM, _mm512_set1_ps,
+                    _mm512_add_ps, _mm512_mul_ps, _mm512_storeu_ps, UAVNAV_AVX512_STOREM)
+#undef UAVNAV_GEMM_KERNELS
+#undef UAVNAV_SSE2_LOADM
+#undef UAVNAV_SSE2_STOREM
+#undef UAVNAV_AVX_LOADM
+#undef UAVNAV_AVX_STOREM
+#undef UAVNAV_AVX512_LOADM
+#undef UAVNAV_AVX512_STOREM
+#undef UAVNAV_NO_TARGET
 
-// Column blocks of 4, then single columns, for one block of rows.
-#define UAVNAV_GEMM_COLUMNS(MICRO, R)                        \
-  Index j = 0;                                               \
-  for (; j + 4 <= g.n; j += 4) MICRO<R, 4>(g, j, mask, off); \
-  for (; j < g.n; ++j) MICRO<R, 1>(g, j, mask, off);
-
+// Register budget: R x 4 accumulators (R x 1 for one state, n = 1, which has no columns to
+// reuse a vector of A for). SSE2 and AVX have 16 vector registers, AVX-512 32.
 void gemm_sse2(const GemmArgs& g) {
-  constexpr int kR = 2;  // 8 accumulators of the 16 xmm registers
+  constexpr int kR = 2;
   constexpr Index kLanes = 4;
-  const NoMask mask[kR] = {};
   Index i0 = 0;
-  for (; i0 + kR * kLanes <= g.m; i0 += kR * kLanes) {
-    const Index off[kR] = {i0, i0 + kLanes};
-    UAVNAV_GEMM_COLUMNS(micro_sse2, kR)
-  }
-  for (; i0 + kLanes <= g.m; i0 += kLanes) {
-    const Index off[1] = {i0};
-    UAVNAV_GEMM_COLUMNS(micro_sse2, 1)
-  }
-  gemm_scalar(g, i0);
+  for (; i0 + kR * kLanes <= g.m; i0 += kR * kLanes) sse2_block<kR>(g, i0, NoMask{});
+  const int full = static_cast<int>((g.m - i0) / kLanes);
+  sse2_tail<kR>(g, i0, full, NoMask{});
+  gemm_scalar(g, i0 + full * kLanes);
 }
 
-// One state (n = 1) has no columns to reuse a vector of A for, so it takes more rows at once.
 template <int kR>
 __attribute__((target("avx"))) void gemm_avx_rows(const GemmArgs& g) {
   constexpr Index kLanes = 8;
   // 8 entries from kMaskTable + 8 - k: k leading all-ones lanes (AVX has no integer compare).
   static const std::int32_t kMaskTable[16] = {-1, -1, -1, -1, -1, -1, -1, -1,
                                               0,  0,  0,  0,  0,  0,  0,  0};
-  for (Index i0 = 0; i0 < g.m; i0 += kR * kLanes) {
-    __m256i mask[kR];
-    Index off[kR];  // where vector r starts; i0 where no lane is active (nothing is read)
-    for (int r = 0; r < kR; ++r) {
-      const Index left = g.m - i0 - r * kLanes;
-      const int active = static_cast<int>(left < 0 ? 0 : left > kLanes ? kLanes : left);
-      mask[r] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMaskTable + 8 - active));
-      off[r] = active > 0 ? i0 + r * kLanes : i0;
-    }
-    UAVNAV_GEMM_COLUMNS(micro_avx, kR)
-  }
+  const __m256i all = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMaskTable));
+  Index i0 = 0;
+  for (; i0 + kR * kLanes <= g.m; i0 += kR * kLanes) avx_block<kR>(g, i0, all);
+  const Index rest = g.m - i0;
+  if (rest == 0) return;
+  const int nv = static_cast<int>((rest + kLanes - 1) / kLanes);
+  const Index active = rest - (nv - 1) * kLanes;
+  avx_tail<kR>(g, i0, nv,
+               _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kMaskTable + 8 - active)));
 }
 
 __attribute__((target("avx"))) void gemm_avx(const GemmArgs& g) {
-  // 2 x 4 or 4 x 1 accumulators of the 16 ymm registers.
   if (g.n == 1) {
-    gemm_avx_rows<4>(g);
+    gemm_avx_rows<8>(g);
   } else {
     gemm_avx_rows<2>(g);
   }
@@ -208,36 +227,22 @@ __attribute__((target("avx"))) void gemm_avx(const GemmArgs& g) {
 template <int kR>
 __attribute__((target("avx512f"))) void gemm_avx512_rows(const GemmArgs& g) {
   constexpr Index kLanes = 16;
-  for (Index i0 = 0; i0 < g.m; i0 += kR * kLanes) {
-    __mmask16 mask[kR];
-    Index off[kR];
-    for (int r = 0; r < kR; ++r) {
-      const Index left = g.m - i0 - r * kLanes;
-      const int active = static_cast<int>(left < 0 ? 0 : left > kLanes ? kLanes : left);
-      mask[r] = static_cast<__mmask16>((1u << active) - 1u);
-      off[r] = active > 0 ? i0 + r * kLanes : i0;
-    }
-    UAVNAV_GEMM_COLUMNS(micro_avx512, kR)
-  }
+  Index i0 = 0;
+  for (; i0 + kR * kLanes <= g.m; i0 += kR * kLanes) avx512_block<kR>(g, i0, 0xFFFF);
+  const Index rest = g.m - i0;
+  if (rest == 0) return;
+  const int nv = static_cast<int>((rest + kLanes - 1) / kLanes);
+  const auto active = static_cast<unsigned>(rest - (nv - 1) * kLanes);
+  avx512_tail<kR>(g, i0, nv, static_cast<__mmask16>((1u << active) - 1u));
 }
 
 __attribute__((target("avx512f"))) void gemm_avx512(const GemmArgs& g) {
-  // 4 x 4 or 8 x 1 accumulators of the 32 zmm registers.
   if (g.n == 1) {
     gemm_avx512_rows<8>(g);
   } else {
     gemm_avx512_rows<4>(g);
   }
 }
-#undef UAVNAV_GEMM_COLUMNS
-#undef UAVNAV_GEMM_MICRO
-#undef UAVNAV_SSE2_LOAD
-#undef UAVNAV_SSE2_STORE
-#undef UAVNAV_AVX_LOAD
-#undef UAVNAV_AVX_STORE
-#undef UAVNAV_AVX512_LOAD
-#undef UAVNAV_AVX512_STORE
-#undef UAVNAV_NO_TARGET
 #endif
 
 std::vector<SimdLevel> detect_levels() {
