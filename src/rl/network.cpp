@@ -139,9 +139,8 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
   gb.setZero();
   const auto w = net.weight(last);
   const auto& h = ws.act_[last];
-  // Row a_j of dW gets g_j h_j^T, j ascending. Walked one column of dW at a time, which
-  // stays in L1 where a walk along the strided rows does not; the per-element sums are the
-  // same, so are the bits.
+  // Row a_j of dW gets g_j h_j^T, j ascending, walked one column of dW at a time: that
+  // stays in L1, where a walk along the strided rows does not.
   const Eigen::Index outputs = sizes[last + 1];
   const Eigen::Index hidden = sizes[last];
   for (Eigen::Index k = 0; k < hidden; ++k) {
