@@ -1,12 +1,14 @@
 #include "uavnav/rl/simd_kernels.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
-#if defined(__x86_64__) || defined(__i386__)
+// x86-64: SSE2 is the baseline, AVX and AVX-512F are per-function targets. Elsewhere only
+// the scalar versions exist.
+#if defined(__x86_64__)
 #include <immintrin.h>
 #define UAVNAV_X86 1
 #endif
