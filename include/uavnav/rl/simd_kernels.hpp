@@ -1,12 +1,12 @@
 // The inner loops of the DQN update and of acting: Adam's element-wise update and the matrix
-// products of the network's layers (Eigen's would be SSE2 only, since we build without
-// -march=native, and their summation order depends on the vector width). One version per
-// instruction set, chosen at run time. Every version
+// products of the network's layers. One version per instruction set (scalar, SSE2, AVX,
+// AVX-512F), chosen at run time; we build without -march=native, so Eigen would be SSE2
+// only, and its products' summation order depends on the vector width. Every version here
 // performs the same IEEE-754 operations (mul, add, sqrt, div, each correctly rounded) in the
 // same order per output element and never fuses a multiply-add (the file is compiled with
 // -ffp-contract=off), so all of them give the same bits: a model trained on a CPU with
 // AVX-512 is byte-identical to one trained on an SSE2-only CPU. Vector width only changes
-// how many independent elements are computed at once.
+// how many independent elements are computed at once. Used by Optimizer and network.cpp.
 #pragma once
 
 #include <cstddef>
