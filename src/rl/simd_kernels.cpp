@@ -31,73 +31,41 @@ void adam_scalar(const AdamCoefficients& c, float* p, float* m, float* v, const 
 }
 
 #if UAVNAV_X86
-void adam_sse2(const AdamCoefficients& c, float* p, float* m, float* v, const float* g, Index n) {
-  const __m128 b1 = _mm_set1_ps(c.beta1), c1 = _mm_set1_ps(c.one_minus_beta1);
-  const __m128 b2 = _mm_set1_ps(c.beta2), c2 = _mm_set1_ps(c.one_minus_beta2);
-  const __m128 step = _mm_set1_ps(c.step_size), bc = _mm_set1_ps(c.inv_sqrt_bias_correction2);
-  const __m128 eps = _mm_set1_ps(c.eps);
-  Index i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const __m128 g4 = _mm_loadu_ps(g + i);
-    const __m128 m4 = _mm_add_ps(_mm_mul_ps(b1, _mm_loadu_ps(m + i)), _mm_mul_ps(c1, g4));
-    const __m128 v4 =
-        _mm_add_ps(_mm_mul_ps(b2, _mm_loadu_ps(v + i)), _mm_mul_ps(c2, _mm_mul_ps(g4, g4)));
-    const __m128 denom = _mm_add_ps(_mm_mul_ps(_mm_sqrt_ps(v4), bc), eps);
-    _mm_storeu_ps(m + i, m4);
-    _mm_storeu_ps(v + i, v4);
-    _mm_storeu_ps(p + i, _mm_sub_ps(_mm_loadu_ps(p + i), _mm_div_ps(_mm_mul_ps(step, m4), denom)));
+// NAME(c, p, m, v, g, n): adam_scalar's operations on LANES elements at a time, then the tail.
+#define UAVNAV_ADAM_KERNEL(NAME, TARGET, V, LANES, SET1, LOAD, STORE, ADD, SUB, MUL, DIV, SQRT) \
+  TARGET void NAME(const AdamCoefficients& c, float* p, float* m, float* v, const float* g,     \
+                   Index n) {                                                                   \
+    const V b1 = SET1(c.beta1), c1 = SET1(c.one_minus_beta1);                                   \
+    const V b2 = SET1(c.beta2), c2 = SET1(c.one_minus_beta2);                                   \
+    const V step = SET1(c.step_size), bc = SET1(c.inv_sqrt_bias_correction2);                   \
+    const V eps = SET1(c.eps);                                                                  \
+    Index i = 0;                                                                                \
+    for (; i + (LANES) <= n; i += (LANES)) {                                                    \
+      const V gi = LOAD(g + i);                                                                 \
+      const V mi = ADD(MUL(b1, LOAD(m + i)), MUL(c1, gi));                                      \
+      const V vi = ADD(MUL(b2, LOAD(v + i)), MUL(c2, MUL(gi, gi)));                             \
+      const V denom = ADD(MUL(SQRT(vi), bc), eps);                                              \
+      STORE(m + i, mi);                                                                         \
+      STORE(v + i, vi);                                                                         \
+      STORE(p + i, SUB(LOAD(p + i), DIV(MUL(step, mi), denom)));                                \
+    }                                                                                           \
+    adam_scalar(c, p, m, v, g, i, n);                                                           \
   }
-  adam_scalar(c, p, m, v, g, i, n);
-}
 
-__attribute__((target("avx"))) void adam_avx(const AdamCoefficients& c, float* p, float* m,
-                                             float* v, const float* g, Index n) {
-  const __m256 b1 = _mm256_set1_ps(c.beta1), c1 = _mm256_set1_ps(c.one_minus_beta1);
-  const __m256 b2 = _mm256_set1_ps(c.beta2), c2 = _mm256_set1_ps(c.one_minus_beta2);
-  const __m256 step = _mm256_set1_ps(c.step_size);
-  const __m256 bc = _mm256_set1_ps(c.inv_sqrt_bias_correction2), eps = _mm256_set1_ps(c.eps);
-  Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    const __m256 g8 = _mm256_loadu_ps(g + i);
-    const __m256 m8 =
-        _mm256_add_ps(_mm256_mul_ps(b1, _mm256_loadu_ps(m + i)), _mm256_mul_ps(c1, g8));
-    const __m256 v8 = _mm256_add_ps(_mm256_mul_ps(b2, _mm256_loadu_ps(v + i)),
-                                    _mm256_mul_ps(c2, _mm256_mul_ps(g8, g8)));
-    const __m256 denom = _mm256_add_ps(_mm256_mul_ps(_mm256_sqrt_ps(v8), bc), eps);
-    _mm256_storeu_ps(m + i, m8);
-    _mm256_storeu_ps(v + i, v8);
-    _mm256_storeu_ps(p + i, _mm256_sub_ps(_mm256_loadu_ps(p + i),
-                                          _mm256_div_ps(_mm256_mul_ps(step, m8), denom)));
-  }
-  adam_scalar(c, p, m, v, g, i, n);
-}
-
+UAVNAV_ADAM_KERNEL(adam_sse2, , __m128, 4, _mm_set1_ps, _mm_loadu_ps, _mm_storeu_ps, _mm_add_ps,
+                   _mm_sub_ps, _mm_mul_ps, _mm_div_ps, _mm_sqrt_ps)
+UAVNAV_ADAM_KERNEL(adam_avx, __attribute__((target("avx"))), __m256, 8, _mm256_set1_ps,
+                   _mm256_loadu_ps, _mm256_storeu_ps, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps,
+                   _mm256_div_ps, _mm256_sqrt_ps)
 // GCC 12's _mm512_sqrt_ps passes _mm512_undefined_ps() as its unused merge source, which
 // -Wmaybe-uninitialized reports; the mask is all ones, so that value is never read.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-__attribute__((target("avx512f"))) void adam_avx512(const AdamCoefficients& c, float* p, float* m,
-                                                    float* v, const float* g, Index n) {
-  const __m512 b1 = _mm512_set1_ps(c.beta1), c1 = _mm512_set1_ps(c.one_minus_beta1);
-  const __m512 b2 = _mm512_set1_ps(c.beta2), c2 = _mm512_set1_ps(c.one_minus_beta2);
-  const __m512 step = _mm512_set1_ps(c.step_size);
-  const __m512 bc = _mm512_set1_ps(c.inv_sqrt_bias_correction2), eps = _mm512_set1_ps(c.eps);
-  Index i = 0;
-  for (; i + 16 <= n; i += 16) {
-    const __m512 g16 = _mm512_loadu_ps(g + i);
-    const __m512 m16 =
-        _mm512_add_ps(_mm512_mul_ps(b1, _mm512_loadu_ps(m + i)), _mm512_mul_ps(c1, g16));
-    const __m512 v16 = _mm512_add_ps(_mm512_mul_ps(b2, _mm512_loadu_ps(v + i)),
-                                     _mm512_mul_ps(c2, _mm512_mul_ps(g16, g16)));
-    const __m512 denom = _mm512_add_ps(_mm512_mul_ps(_mm512_sqrt_ps(v16), bc), eps);
-    _mm512_storeu_ps(m + i, m16);
-    _mm512_storeu_ps(v + i, v16);
-    _mm512_storeu_ps(p + i, _mm512_sub_ps(_mm512_loadu_ps(p + i),
-                                          _mm512_div_ps(_mm512_mul_ps(step, m16), denom)));
-  }
-  adam_scalar(c, p, m, v, g, i, n);
-}
+UAVNAV_ADAM_KERNEL(adam_avx512, __attribute__((target("avx512f"))), __m512, 16, _mm512_set1_ps,
+                   _mm512_loadu_ps, _mm512_storeu_ps, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps,
+                   _mm512_div_ps, _mm512_sqrt_ps)
 #pragma GCC diagnostic pop
+#undef UAVNAV_ADAM_KERNEL
 #endif
 
 // ---- gemm: C = A B with one sum per element, kk ascending from 0 (gemm_scalar is the
@@ -170,10 +138,8 @@ struct NoMask {};
 #define UAVNAV_AVX_STOREM(p, m, v) _mm256_maskstore_ps(p, m, v)
 #define UAVNAV_AVX512_LOADM(p, m) _mm512_maskz_loadu_ps(m, p)
 #define UAVNAV_AVX512_STOREM(p, m, v) _mm512_mask_storeu_ps(p, m, v)
-#define UAVNAV_NO_TARGET
-UAVNAV_GEMM_KERNELS(sse2, UAVNAV_NO_TARGET, __m128, 4, NoMask, _mm_setzero_ps, _mm_loadu_ps,
-                    UAVNAV_SSE2_LOADM, _mm_set1_ps, _mm_add_ps, _mm_mul_ps, _mm_storeu_ps,
-                    UAVNAV_SSE2_STOREM)
+UAVNAV_GEMM_KERNELS(sse2, , __m128, 4, NoMask, _mm_setzero_ps, _mm_loadu_ps, UAVNAV_SSE2_LOADM,
+                    _mm_set1_ps, _mm_add_ps, _mm_mul_ps, _mm_storeu_ps, UAVNAV_SSE2_STOREM)
 UAVNAV_GEMM_KERNELS(avx, __attribute__((target("avx"))), __m256, 8, __m256i, _mm256_setzero_ps,
                     _mm256_loadu_ps, UAVNAV_AVX_LOADM, _mm256_set1_ps, _mm256_add_ps, _mm256_mul_ps,
                     _mm256_storeu_ps, UAVNAV_AVX_STOREM)
@@ -187,7 +153,6 @@ UAVNAV_GEMM_KERNELS(avx512, __attribute__((target("avx512f"))), __m512, 16, __mm
 #undef UAVNAV_AVX_STOREM
 #undef UAVNAV_AVX512_LOADM
 #undef UAVNAV_AVX512_STOREM
-#undef UAVNAV_NO_TARGET
 
 // Register budget: R x 4 accumulators (R x 1 for one state, n = 1, which has no columns to
 // reuse a vector of A for). SSE2 and AVX have 16 vector registers, AVX-512 32.

@@ -221,23 +221,29 @@ TEST(Optimizer, SgdAndMomentum) {
   EXPECT_EQ(mom.state().steps, 2);
 }
 
+// 37 parameters: the vector body and the scalar tail of every kernel width (simd_kernels).
 TEST(Optimizer, AdamMatchesDoubleReference) {
-  Eigen::VectorXf p(3), g(3);
-  p << 0.3f, -0.2f, 1.0f;
-  Optimizer adam(OptimizerKind::kAdam, 1e-2, 0.0, 3);
-  double rp[3] = {0.3, -0.2, 1.0}, rm[3] = {0, 0, 0}, rv[3] = {0, 0, 0};
-  for (int t = 1; t <= 5; ++t) {
-    g << 0.1f * t, -2.0f, 1e-3f;
+  constexpr int kSize = 37;
+  Eigen::VectorXf p(kSize), g(kSize);
+  std::vector<double> rp(kSize), rm(kSize, 0.0), rv(kSize, 0.0);
+  Rng rng(7);
+  for (int i = 0; i < kSize; ++i) rp[i] = p[i] = static_cast<float>(rng.uniform(-1.0, 1.0));
+  Optimizer adam(OptimizerKind::kAdam, 1e-2, 0.0, kSize);
+  for (int t = 1; t <= 20; ++t) {
+    for (int i = 0; i < kSize; ++i) g[i] = static_cast<float>(rng.uniform(-2.0, 2.0));
+    if (t == 3) g[5] = 1e-3f;  // a small gradient next to large ones
     adam.step(p, g);
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < kSize; ++i) {
       rm[i] = 0.9 * rm[i] + 0.1 * g[i];
       rv[i] = 0.999 * rv[i] + 0.001 * g[i] * g[i];
-      const double mh = rm[i] / (1 - std::pow(0.9, t));
-      const double vh = rv[i] / (1 - std::pow(0.999, t));
-      rp[i] -= 1e-2 * mh / (std::sqrt(vh) + 1e-8);
-      EXPECT_NEAR(p[i], rp[i], 1e-6) << "t " << t << " i " << i;
+      const double m_hat = rm[i] / (1.0 - std::pow(0.9, t));
+      const double v_hat = rv[i] / (1.0 - std::pow(0.999, t));
+      rp[i] -= 1e-2 * m_hat / (std::sqrt(v_hat) + 1e-8);
+      // float32 state over 20 steps: 1e-5 absolute on parameters of order 1.
+      ASSERT_NEAR(p[i], rp[i], 1e-5) << "t " << t << " i " << i;
     }
   }
+  EXPECT_EQ(adam.state().steps, 20);
   EXPECT_THROW(parse_optimizer("rmsprop"), ConfigError);
 }
 

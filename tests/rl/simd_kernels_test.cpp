@@ -1,7 +1,7 @@
 // The SIMD kernels' versions (scalar, SSE2, AVX, AVX-512) give bit-identical results, so a
 // trained model does not depend on the CPU it was trained on: Adam's parameters and moments,
-// and the layers' matrix products. Both also match double-precision references, and a
-// product's column does not depend on the rest of the batch.
+// and the layers' matrix products. The products also match a double-precision reference
+// (Adam's: Optimizer.AdamMatchesDoubleReference), and a column does not depend on the batch.
 #include "uavnav/rl/simd_kernels.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "uavnav/core/random.hpp"
-#include "uavnav/rl/optimizer.hpp"
 
 namespace uavnav::rl {
 namespace {
@@ -83,28 +82,6 @@ TEST(AdamKernel, EveryVectorWidthGivesTheScalarBits) {
       EXPECT_TRUE(same_bits(a.p, reference.p)) << name << " params, n " << n;
       EXPECT_TRUE(same_bits(a.m, reference.m)) << name << " first moment, n " << n;
       EXPECT_TRUE(same_bits(a.v, reference.v)) << name << " second moment, n " << n;
-    }
-  }
-}
-
-TEST(AdamKernel, OptimizerMatchesDoubleAdamAcrossTheVectorBodyAndTail) {
-  constexpr int kSize = 37;  // 2 x 16 + 5: vector body and scalar tail at every width
-  Eigen::VectorXf p(kSize), g(kSize);
-  std::vector<double> rp(kSize), rm(kSize, 0.0), rv(kSize, 0.0);
-  Rng rng(7);
-  for (int i = 0; i < kSize; ++i) rp[i] = p[i] = static_cast<float>(rng.uniform(-1.0, 1.0));
-  Optimizer adam(OptimizerKind::kAdam, 1e-2, 0.0, kSize);
-  for (int t = 1; t <= 20; ++t) {
-    for (int i = 0; i < kSize; ++i) g[i] = static_cast<float>(rng.uniform(-2.0, 2.0));
-    adam.step(p, g);
-    for (int i = 0; i < kSize; ++i) {
-      rm[i] = 0.9 * rm[i] + 0.1 * g[i];
-      rv[i] = 0.999 * rv[i] + 0.001 * g[i] * g[i];
-      const double m_hat = rm[i] / (1.0 - std::pow(0.9, t));
-      const double v_hat = rv[i] / (1.0 - std::pow(0.999, t));
-      rp[i] -= 1e-2 * m_hat / (std::sqrt(v_hat) + 1e-8);
-      // float32 state over 20 steps: 1e-5 absolute on parameters of order 1.
-      ASSERT_NEAR(p[i], rp[i], 1e-5) << "t " << t << " i " << i;
     }
   }
 }
@@ -196,13 +173,15 @@ TEST(GemmKernel, AColumnDoesNotDependOnTheBatch) {
 }
 
 TEST(SimdKernels, RefuseALevelThisCpuCannotRun) {
-  const auto levels = detail::supported_simd_levels();
-  if (levels.back() == SimdLevel::kAvx512) GTEST_SKIP() << "this CPU runs every level";
   float x = 0.0f;
-  EXPECT_THROW(detail::adam_update(SimdLevel::kAvx512, coefficients(1), &x, &x, &x, &x, 1),
+  const auto unknown = static_cast<SimdLevel>(99);
+  EXPECT_THROW(detail::adam_update(unknown, coefficients(1), &x, &x, &x, &x, 1),
                std::invalid_argument);
-  EXPECT_THROW(detail::gemm(SimdLevel::kAvx512, {&x, 1, &x, 1, 1, &x, 1, 1, 1, 1}),
-               std::invalid_argument);
+  EXPECT_THROW(detail::gemm(unknown, {&x, 1, &x, 1, 1, &x, 1, 1, 1, 1}), std::invalid_argument);
+  if (detail::best_simd_level() != SimdLevel::kAvx512) {
+    EXPECT_THROW(detail::gemm(SimdLevel::kAvx512, {&x, 1, &x, 1, 1, &x, 1, 1, 1, 1}),
+                 std::invalid_argument);
+  }
 }
 
 }  // namespace
