@@ -23,7 +23,9 @@ void add_common(CLI::App* cmd, experiments::ReproduceOptions& o) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs,-j", o.jobs, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--seed", o.seed, "Base seed of the run");
+  cmd->add_option("--seed", o.seed,
+                  "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)")
+      ->capture_default_str();
   cmd->add_flag("--quick", o.quick, "Small budget, for trying it out (minutes)");
   cmd->add_option("--set", o.overrides, "Override a config key at every point: KEY=VALUE");
   cmd->add_flag("!--no-plot", o.plot, "Do not call the plotting script");

@@ -59,7 +59,8 @@ void register_scenario_command(CLI::App& app) {
   add_config_options(cmd, args->config);
   cmd->callback([args]() {
     const Config config = args->config.build(args->points);
-    const scenario::TrajectoryGraph graph = scenario::generate_graph(config, args->seed);
+    const scenario::TrajectoryGraph graph =
+        scenario::generate_graph(config, scenario::graph_seed_of(config, args->seed));
     const scenario::EpisodeLayout layout =
         scenario::draw_episode(graph, config, derive_seed(args->seed, Stream::kTestEpisode, 0));
     if (args->json)

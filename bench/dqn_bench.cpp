@@ -1,6 +1,7 @@
 // Speed of the learning agents (issue: minibatch updates/s and action selections/s), on the
 // paper's network (2 x 100 hidden ReLU units), 125 joint actions, batch 32, replay M = 200.
-// Compare with shared/anchors/dqn_torch.py run on the same machine (docs/agents.md).
+// Optionally compare with the PyTorch anchor ../shared/anchors/dqn_torch.py (outside this
+// repository; not needed to build or run) on the same machine (docs/agents.md).
 #include <benchmark/benchmark.h>
 
 #include <vector>

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Measures the hot paths (Google Benchmark, one core) and, in the same run, the PyTorch DQN
-# anchor of shared/anchors when python3-torch is installed, so speeds can be quoted as ratios.
+# Measures the hot paths (Google Benchmark, one core) and, in the same run, the optional PyTorch
+# DQN anchor ../shared/anchors/dqn_torch.py (outside this repository; skipped when it or
+# python3-torch is missing), so speeds can be quoted as ratios.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh

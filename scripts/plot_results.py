@@ -21,12 +21,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 STYLE = {
     "dqn-replay": dict(color="tab:blue", marker="o", label="DQN with replay (proposed)"),
     "dqn": dict(color="tab:orange", marker="s", label="Baseline DQN"),
-    "greedy": dict(color="tab:green", marker="^", label="Greedy"),
-    "random": dict(color="tab:gray", marker="x", label="Random"),
-    "random-safe": dict(color="tab:brown", marker="x", label="Random (safe)"),
-    "stay": dict(color="tab:purple", marker="v", label="Stay"),
-    "patrol": dict(color="tab:red", marker="d", label="Patrol"),
+    # Baselines dashed, so that the agents stand out.
+    "greedy": dict(color="tab:green", marker="^", linestyle="--", label="Greedy (paper)"),
+    "greedy-shaped": dict(color="tab:olive", marker="v", linestyle="--",
+                          label="Greedy, coverage-shaped"),
+    "patrol": dict(color="tab:red", marker="d", linestyle="--", label="Patrol"),
+    "random-safe": dict(color="tab:brown", marker="x", linestyle=":", label="Random (safe)"),
+    "random": dict(color="tab:gray", marker="x", linestyle=":", label="Random"),
+    "stay": dict(color="tab:purple", marker="+", linestyle=":", label="Stay"),
 }
+
+# No creation dates or software versions in the files: identical runs give identical bytes.
+METADATA = {"png": {"Software": None}, "pdf": {"CreationDate": None, "Producer": None,
+                                               "Creator": None}}
 
 
 def style(algorithm):
@@ -42,7 +49,7 @@ def save(fig, out_dir, name):
     os.makedirs(os.path.join(out_dir, "figures"), exist_ok=True)
     for ext in ("png", "pdf"):
         fig.savefig(os.path.join(out_dir, "figures", f"{name}.{ext}"), dpi=150,
-                    bbox_inches="tight")
+                    bbox_inches="tight", metadata=METADATA[ext])
     plt.close(fig)
 
 
@@ -90,7 +97,7 @@ def plot_training_curves(out_dir):
         lows = [min(by_episode[e]) for e in episodes]
         highs = [max(by_episode[e]) for e in episodes]
         st = style(algorithm)
-        ax.plot(episodes, means, **st)
+        ax.plot(episodes, means, **{k: v for k, v in st.items() if k != "linestyle"})
         ax.fill_between(episodes, lows, highs, color=st.get("color"), alpha=0.2, linewidth=0)
     ax.set_xlabel("Training episodes")
     ax.set_ylabel("Test return (band: min-max over seeds)")

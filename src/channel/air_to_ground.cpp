@@ -1,4 +1,4 @@
-// IoT device -> UAV-BS uplink, eqs. (1)-(5); model-notes "IoT -> UAV uplink" fixes the details.
+// IoT device -> UAV-BS uplink, eqs. (1)-(5); details: docs/model.md (Modelling decisions).
 #include "uavnav/channel/air_to_ground.hpp"
 
 #include <cmath>
@@ -39,7 +39,7 @@ double mean_path_loss_db(double height_m, double ground_distance_m, const Uplink
   const double p_los = los_probability(theta_deg, uplink.los_a, uplink.los_b);
   const double fspl_db =
       free_space_path_loss_db(std::hypot(height_m, ground_distance_m), uplink.carrier_freq_hz);
-  // Mean of eq. (2) over eq. (1); replaces eq. (4)'s (10^(zeta/10))^-1 factor (model-notes).
+  // Mean of eq. (2) over eq. (1); replaces eq. (4)'s (10^(zeta/10))^-1 factor (docs/model.md).
   return p_los * (fspl_db + uplink.eta_los_db) + (1.0 - p_los) * (fspl_db + uplink.eta_nlos_db);
 }
 

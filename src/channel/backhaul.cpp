@@ -1,4 +1,4 @@
-// UAV-BS -> ground BS mmWave backhaul, eqs. (6)-(8); model-notes "backhaul" fixes the details.
+// UAV-BS -> ground BS mmWave backhaul, eqs. (6)-(8); details: docs/model.md (Modelling decisions).
 #include "uavnav/channel/backhaul.hpp"
 
 #include <algorithm>

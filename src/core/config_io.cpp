@@ -90,6 +90,7 @@ constexpr Section kSections[] = {
     {"data", "device data generation and buffers"},
     {"mdp", "constraints, normalisation and reward (Sec. V)"},
     {"agent", "DQN network and training (Sec. VI)"},
+    {"baseline", "policies without learning: greedy (Sec. VI), patrol"},
 };
 
 // The key string and the accessor come from one spelling, so they cannot disagree.
@@ -121,6 +122,9 @@ const std::vector<Entry>& entries() {
        "highest UAV altitude, m (Table I: 250)"},
       {UAVNAV_KEY(scenario, slot_s), open_closed(0, 3600), "slot length, s"},
       {UAVNAV_KEY(scenario, horizon_slots), closed(1, 100000), "T, slots per episode"},
+      {UAVNAV_KEY(scenario, graph_seed), closed(-1, 2147483647),
+       "seed of the trajectory graph; -1 = the run's --seed (then test episodes and graph "
+       "share it)"},
       // uplink
       {UAVNAV_KEY(uplink, carrier_freq_hz), open_closed(0, 1e12),
        "f_c, uplink carrier, Hz (Table I: 2 GHz)"},
@@ -167,7 +171,7 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(mdp, aoi_threshold), closed(0, 1),
        "normalised AoI threshold of constraint (18), dimensionless (paper: 0.3..0.9)"},
       {UAVNAV_KEY(mdp, aoi_ref_slots), open_closed(0, 1e6),
-       "age that normalises AoI to 1, slots (model notes: T/3)"},
+       "age that normalises AoI to 1, slots (docs/model.md: T/3)"},
       {UAVNAV_KEY(mdp, ee_threshold), closed(0, 1),
        "eta_th, normalised energy-efficiency threshold of (17), dimensionless"},
       {UAVNAV_KEY(mdp, ee_ref_bit_per_j), closed(0, 1e18),
@@ -208,6 +212,13 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(agent, features),
        {"moves", "env"},
        "network input: moves (observation plus per-(UAV, move) features) or env (observation)"},
+      // baseline
+      {UAVNAV_KEY(baseline, greedy_tie_break),
+       {"ee", "random", "first"},
+       "greedy's order among equal rewards: ee (higher slot EE, then lower mean AoI, then "
+       "lower index), random (seeded), first (lowest joint-action index, the pre-0.2 rule)"},
+      {UAVNAV_KEY(baseline, patrol_dwell_slots), closed(1, 1000),
+       "slots the patrol stays at each of its target points (arrival slot included)"},
   };
   return kEntries;
 }
@@ -689,7 +700,7 @@ void check_combinations(const Config& c) {
   if (s.max_degree < s.num_uavs) {
     inconsistent("scenario.max_degree = " + std::to_string(s.max_degree) +
                      ", scenario.num_uavs = " + std::to_string(s.num_uavs),
-                 "the BS point needs a link per UAV (model notes): need max_degree >= "
+                 "the BS point needs a link per UAV (docs/model.md): need max_degree >= "
                  "num_uavs");
   }
   std::int64_t joint_actions = 1;
@@ -747,7 +758,7 @@ const std::vector<ConfigKeyInfo>& config_schema() {
 std::string config_to_toml(const Config& config) {
   std::string out =
       "# uavnav configuration: every parameter, defaults from the paper's Table I and the\n"
-      "# model notes. Read with --config FILE.toml; override one value with\n"
+      "# docs/model.md. Read with --config FILE.toml; override one value with\n"
       "# --set section.key=value. `uavnav config --describe` lists the keys.\n";
   for (const Section& section : kSections) {
     out += "\n[" + std::string(section.name) + "]  # " + std::string(section.description) + "\n";

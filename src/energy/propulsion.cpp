@@ -1,4 +1,4 @@
-// Fixed-wing propulsion, eqs. (9)-(11) with Zeng & Zhang's model; model-notes "Propulsion".
+// Fixed-wing propulsion, eqs. (9)-(11), Zeng & Zhang's model; docs/model.md (Modelling decisions).
 #include "uavnav/energy/propulsion.hpp"
 
 #include <algorithm>

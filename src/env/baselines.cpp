@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/shaping.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/scenario/scenario.hpp"
 
@@ -47,23 +48,81 @@ int StayPolicy::select_action(const State& state) {
 
 // ---- greedy -------------------------------------------------------------------------------
 
+TieBreak parse_tie_break(const std::string& name) {
+  if (name == "ee") return TieBreak::kEe;
+  if (name == "random") return TieBreak::kRandom;
+  if (name == "first") return TieBreak::kFirst;
+  throw ConfigError("baseline.greedy_tie_break = '" + name +
+                    "': allowed values are 'ee', 'random' and 'first'");
+}
+
+bool ee_rule_prefers(const GreedyScore& candidate, const GreedyScore& incumbent) {
+  if (candidate.reward != incumbent.reward) return candidate.reward > incumbent.reward;
+  if (candidate.ee_bit_per_j != incumbent.ee_bit_per_j) {
+    return candidate.ee_bit_per_j > incumbent.ee_bit_per_j;
+  }
+  return candidate.mean_aoi < incumbent.mean_aoi;
+}
+
+void GreedyPolicy::begin_episode(std::uint64_t episode_seed) {
+  rng_.reseed(derive_seed(episode_seed, Stream::kPolicy));
+}
+
 int GreedyPolicy::select_action(const State& state) {
-  if (!scratch_) scratch_ = state.clone();
+  const auto* uav = dynamic_cast<const UavState*>(&state);
+  if (uav == nullptr) throw std::invalid_argument("greedy policy needs a UavState");
+  if (!scratch_ || &scratch_->game() != &uav->game()) {
+    scratch_ = std::make_unique<UavState>(uav->game());
+  }
+  // The agents' action set A_{s_t} (Sec. V-A): the valid joint actions that keep (15), or
+  // every valid one when none does.
   mask_.resize(static_cast<std::size_t>(state.num_distinct_actions()));
   state.legal_actions_mask(mask_);
-  int best_action = -1;
-  double best_reward = -std::numeric_limits<double>::infinity();
+  bool any_safe = false;
   for (std::size_t a = 0; a < mask_.size(); ++a) {
-    if (mask_[a] == 0) continue;
-    scratch_->copy_from(state);
-    const double reward = scratch_->apply_action(static_cast<int>(a));
-    if (reward > best_reward) {  // strict: ties keep the lowest index
-      best_reward = reward;
+    if (mask_[a] != 0 && uav->would_violate_trajectory(static_cast<int>(a))) mask_[a] = 2;
+    any_safe = any_safe || mask_[a] == 1;
+  }
+  const int uncovered_before = options_.coverage_shaping ? uav->uncovered_points() : 0;
+  int best_action = -1;
+  double best_reward = 0.0, best_ee = 0.0, best_aoi = 0.0;
+  std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
+  for (std::size_t a = 0; a < mask_.size(); ++a) {
+    if (mask_[a] == 0 || (any_safe && mask_[a] == 2)) continue;
+    scratch_->copy_from(*uav);
+    double reward = scratch_->apply_action(static_cast<int>(a));
+    if (options_.coverage_shaping) {
+      reward = coverage_shaped_reward(*scratch_, reward, uncovered_before);
+    }
+    const StepRecord& step = scratch_->last_step();
+    bool take = best_action < 0 || reward > best_reward;
+    if (!take && reward == best_reward) {
+      switch (options_.tie_break) {
+        case TieBreak::kEe:
+          take = ee_rule_prefers({reward, step.ee_bit_per_j, step.mean_normalised_aoi},
+                                 {best_reward, best_ee, best_aoi});
+          break;
+        case TieBreak::kRandom:  // reservoir sampling: each tied action kept with prob. 1/k
+          take = rng_.uniform_int(ties + 1) == 0;
+          break;
+        case TieBreak::kFirst:
+          break;
+      }
+      ++ties;
+    } else if (take) {
+      ties = 1;
+    }
+    if (take) {
       best_action = static_cast<int>(a);
+      best_reward = reward;
+      best_ee = step.ee_bit_per_j;
+      best_aoi = step.mean_normalised_aoi;
     }
   }
   if (best_action < 0) throw std::logic_error("greedy: state has no valid joint action");
   last_best_reward_ = best_reward;
+  last_best_ee_ = best_ee;
+  last_best_aoi_ = best_aoi;
   return best_action;
 }
 
@@ -146,7 +205,10 @@ std::vector<int> path_to_root(const std::vector<int>& parent, int p) {
 
 PatrolPolicy::PatrolPolicy(const UavGame& game, int dwell_slots)
     : game_(game), dwell_slots_(dwell_slots) {
-  if (dwell_slots < 1) throw ConfigError("patrol: dwell_slots must be >= 1");
+  if (dwell_slots < 1) {
+    throw ConfigError("baseline.patrol_dwell_slots = " + std::to_string(dwell_slots) +
+                      ": must be >= 1");
+  }
 }
 
 void PatrolPolicy::begin_episode(std::uint64_t episode_seed) {
@@ -298,17 +360,21 @@ int PatrolPolicy::select_action(const State& state) {
 // ---- factory ------------------------------------------------------------------------------
 
 const std::vector<std::string>& baseline_policy_names() {
-  static const std::vector<std::string> kNames = {"greedy", "random", "random-safe", "stay",
-                                                  "patrol"};
+  static const std::vector<std::string> kNames = {"random", "random-safe", "stay",
+                                                  "patrol", "greedy",      "greedy-shaped"};
   return kNames;
 }
 
 std::unique_ptr<Policy> make_baseline_policy(const std::string& name, const UavGame& game) {
-  if (name == "greedy") return std::make_unique<GreedyPolicy>();
+  const BaselineConfig& config = game.config().baseline;
+  if (name == "greedy" || name == "greedy-shaped") {
+    return std::make_unique<GreedyPolicy>(
+        GreedyOptions{parse_tie_break(config.greedy_tie_break), name == "greedy-shaped"});
+  }
   if (name == "random") return std::make_unique<RandomPolicy>();
   if (name == "random-safe") return std::make_unique<RandomSafePolicy>(game);
   if (name == "stay") return std::make_unique<StayPolicy>();
-  if (name == "patrol") return std::make_unique<PatrolPolicy>(game);
+  if (name == "patrol") return std::make_unique<PatrolPolicy>(game, config.patrol_dwell_slots);
   std::ostringstream allowed;
   for (std::size_t k = 0; k < baseline_policy_names().size(); ++k) {
     allowed << (k > 0 ? ", " : "") << baseline_policy_names()[k];

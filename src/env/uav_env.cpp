@@ -1,4 +1,4 @@
-// The UAV-BS relay environment: slot dynamics of Sections III-V as model-notes fixes them.
+// The UAV-BS relay environment: slot dynamics of Sections III-V of arXiv:2003.04816.
 // The slot order and every definition are documented in docs/model.md.
 #include "uavnav/env/uav_env.hpp"
 
@@ -71,8 +71,9 @@ void check_explicit_graph(const scenario::TrajectoryGraph& g, const Config& conf
 // ---------------------------------------------------------------------------------------------
 // UavGame
 
-UavGame::UavGame(const Config& config, std::uint64_t graph_seed)
-    : UavGame(config, scenario::generate_graph(config, graph_seed)) {}
+UavGame::UavGame(const Config& config, std::uint64_t run_seed)
+    : UavGame(config, scenario::generate_graph(config, scenario::graph_seed_of(config, run_seed))) {
+}
 
 UavGame::UavGame(const Config& config, scenario::TrajectoryGraph graph)
     : config_(config), graph_(std::move(graph)) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/shaping.hpp"
 
 namespace uavnav::experiments {
 
@@ -115,13 +116,7 @@ bool AgentState::is_legal(int joint_action) const {
 double AgentState::apply_action(int joint_action) {
   if (view_.shaping == Shaping::kNone) return base_->apply_action(joint_action);
   const int before = base_->uncovered_points();
-  double reward = base_->apply_action(joint_action);
-  const int after = base_->uncovered_points();
-  const auto& mdp = base_->game().config().mdp;
-  const double per_point = mdp.alpha1 * mdp.coverage_penalty_per_point;
-  reward += per_point * (before - after);                 // (16) credited when a point is covered
-  if (base_->is_terminal()) reward += per_point * after;  // ... instead of at the end
-  return reward;
+  return env::coverage_shaped_reward(*base_, base_->apply_action(joint_action), before);
 }
 
 std::unique_ptr<env::State> AgentState::clone() const {

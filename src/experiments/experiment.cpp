@@ -1,15 +1,17 @@
 #include "uavnav/experiments/experiment.hpp"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <set>
-#include <toml++/toml.h>
 
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/env/baselines.hpp"
 
 namespace uavnav::experiments {
 namespace {
@@ -108,11 +110,52 @@ std::string hex16(std::uint64_t v) {
   return s;
 }
 
-bool is_learning_algorithm(const std::string& algorithm) {
-  return algorithm == "dqn-replay" || algorithm == "dqn";
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+std::vector<std::string> known_algorithms() {
+  std::vector<std::string> names = {"dqn-replay", "dqn"};
+  for (const auto& b : env::baseline_policy_names()) names.push_back(b);
+  return names;
+}
+
+// One [[claim]] entry, checked against the experiment's metrics, algorithms and values.
+Claim read_claim(const toml::table& t, const ExperimentSpec& spec, const std::string& path) {
+  Claim c;
+  c.kind = get_string(t, "kind", path, "", true);
+  c.metric = get_string(t, "metric", path, "", true);
+  c.algorithm = get_string(t, "algorithm", path, "", true);
+  c.text = get_string(t, "text", path, "", false);
+  if (c.kind != "best_at" && c.kind != "increasing") {
+    fail(path, "claim kind = '" + c.kind + "' must be 'best_at' or 'increasing'");
+  }
+  if (std::find(spec.metrics.begin(), spec.metrics.end(), c.metric) == spec.metrics.end()) {
+    fail(path, "claim metric = '" + c.metric + "' is not in metrics (" + join(spec.metrics) + ")");
+  }
+  if (std::find(spec.algorithms.begin(), spec.algorithms.end(), c.algorithm) ==
+      spec.algorithms.end()) {
+    fail(path, "claim algorithm = '" + c.algorithm + "' is not in algorithms (" +
+                   join(spec.algorithms) + ")");
+  }
+  if (c.kind == "best_at") {
+    const auto node = t["axis_value"];
+    if (!node) fail(path, "a best_at claim needs 'axis_value'");
+    c.axis_value = as_number(*node.node(), path, "axis_value");
+    if (std::find(spec.values.begin(), spec.values.end(), c.axis_value) == spec.values.end()) {
+      fail(path, "claim axis_value = " + format_axis_value(c.axis_value) + " is not in values");
+    }
+  }
+  return c;
 }
 
 }  // namespace
+
+bool is_learning_algorithm(const std::string& algorithm) {
+  return algorithm == "dqn-replay" || algorithm == "dqn";
+}
 
 std::string format_axis_value(double value) {
   char buffer[64];
@@ -125,8 +168,7 @@ ExperimentSpec load_experiment(const std::string& path) {
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    fail(path, std::string(e.description()) + " at line " +
-                   std::to_string(e.source().begin.line));
+    fail(path, std::string(e.description()) + " at line " + std::to_string(e.source().begin.line));
   }
   const auto* exp = root["experiment"].as_table();
   if (exp == nullptr) fail(path, "missing table [experiment]");
@@ -144,12 +186,10 @@ ExperimentSpec load_experiment(const std::string& path) {
   if (spec.values.empty()) fail(path, "values must not be empty");
   spec.algorithms = get_strings(*exp, "algorithms", path, true);
   if (spec.algorithms.empty()) fail(path, "algorithms must not be empty");
-  static const std::set<std::string> kAlgorithms = {"dqn-replay", "dqn", "greedy", "random",
-                                                    "random-safe", "stay", "patrol"};
+  const std::vector<std::string> known = known_algorithms();
   for (const auto& a : spec.algorithms) {
-    if (!kAlgorithms.count(a)) {
-      fail(path, "algorithm '" + a +
-                     "' is not one of dqn-replay, dqn, greedy, random, random-safe, stay, patrol");
+    if (std::find(known.begin(), known.end(), a) == known.end()) {
+      fail(path, "algorithm '" + a + "' is not one of " + join(known));
     }
   }
   spec.metrics = get_strings(*exp, "metrics", path, true);
@@ -190,14 +230,50 @@ ExperimentSpec load_experiment(const std::string& path) {
       }
     }
   }
+  const auto has = [](const std::vector<std::string>& list, const std::string& item) {
+    return std::find(list.begin(), list.end(), item) != list.end();
+  };
+  for (const auto& [metric, by_algorithm] : spec.paper_values) {
+    if (!has(spec.metrics, metric)) fail(path, "[paper." + metric + "]: not in metrics");
+    for (const auto& [algorithm, values] : by_algorithm) {
+      if (!has(spec.algorithms, algorithm)) {
+        fail(path, "paper." + metric + "." + algorithm + ": not in algorithms");
+      }
+    }
+  }
   if (const auto* gaps = root["paper_gaps"].as_table()) {
     for (const auto& [metric, entries] : *gaps) {
+      const std::string m(metric.str());
       const auto* t = entries.as_table();
-      if (t == nullptr) fail(path, "[paper_gaps." + std::string(metric.str()) + "] must be a table");
+      if (t == nullptr) fail(path, "[paper_gaps." + m + "] must be a table");
+      if (!has(spec.metrics, m)) fail(path, "[paper_gaps." + m + "]: not in metrics");
       for (const auto& [k, v] : *t) {
-        spec.paper_gaps[std::string(metric.str())][std::string(k.str())] =
-            as_number(v, path, std::string(k.str()));
+        const std::string where(k.str());
+        const auto at = where.find('@');
+        const std::string algorithm = where.substr(0, at);
+        double axis_value = std::nan("");
+        if (at != std::string::npos) {
+          const std::string text = where.substr(at + 1);
+          const auto r = std::from_chars(text.data(), text.data() + text.size(), axis_value);
+          if (r.ec != std::errc() || r.ptr != text.data() + text.size()) axis_value = std::nan("");
+        }
+        if (at == std::string::npos || !has(spec.algorithms, algorithm) ||
+            std::find(spec.values.begin(), spec.values.end(), axis_value) == spec.values.end()) {
+          fail(path, "paper_gaps." + m + ".\"" + where +
+                         "\": must be \"ALGORITHM@VALUE\" with an algorithm of algorithms and a "
+                         "value of values");
+        }
+        spec.paper_gaps[m][where] = as_number(v, path, where);
       }
+    }
+  }
+  if (const auto node = root["claim"]) {
+    const auto* arr = node.as_array();
+    if (arr == nullptr) fail(path, "'claim' must be an array of tables ([[claim]])");
+    for (const auto& el : *arr) {
+      const auto* t = el.as_table();
+      if (t == nullptr) fail(path, "'claim' must be an array of tables ([[claim]])");
+      spec.claims.push_back(read_claim(*t, spec, path));
     }
   }
   // Fail early on a bad axis or override: build every point's config once.
@@ -214,7 +290,8 @@ ExperimentSpec load_experiment(const std::string& path) {
 std::vector<ExperimentSpec> load_experiments(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw ConfigError("experiments directory '" + dir + "' not found");
+  if (!fs::is_directory(dir, ec))
+    throw ConfigError("experiments directory '" + dir + "' not found");
   std::vector<std::string> paths;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() == ".toml") paths.push_back(entry.path().string());
@@ -242,19 +319,23 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
   for (double value : spec.values) {
     const Config config = point_config(spec, value, extra_overrides);
     const std::string config_text = config_to_toml(config);
+    Config baseline_config = config;
+    baseline_config.agent = AgentConfig{};
+    const std::string baseline_config_text = config_to_toml(baseline_config);
     for (const auto& algorithm : spec.algorithms) {
       for (int s = 0; s < seeds; ++s) {
         JobSpec job;
         job.algorithm = algorithm;
         job.config = config;
         job.seed_index = s;
-        job.seed = derive_seed(base_seed, Stream::kGraph, static_cast<std::uint64_t>(s));
+        job.seed = base_seed + static_cast<std::uint64_t>(s);
         job.train_episodes = is_learning_algorithm(algorithm) ? budget.train_episodes : 0;
         job.test_episodes = budget.test_episodes;
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity =
-            config_text + "\nalgorithm=" + algorithm + "\nseed=" + std::to_string(job.seed) +
+            (is_learning_algorithm(algorithm) ? config_text : baseline_config_text) +
+            "\nalgorithm=" + algorithm + "\nseed=" + std::to_string(job.seed) +
             "\ntrain=" + std::to_string(job.train_episodes) +
             "\ntest=" + std::to_string(job.test_episodes) +
             "\ntrajectory=" + (job.record_trajectory ? "1" : "0");

@@ -13,16 +13,12 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/experiments/verdict.hpp"
 
 namespace uavnav::experiments {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool lower_is_better(const std::string& metric) {
-  return metric == "mean_aoi" || metric.find("violations") != std::string::npos ||
-         metric == "uncovered_points" || metric == "energy_j";
-}
 
 std::string fmt(double v, int digits = 4) {
   if (!std::isfinite(v)) return "n/a";
@@ -52,28 +48,55 @@ std::vector<const JobSpec*> select_jobs(const std::vector<JobSpec>& jobs,
   return out;
 }
 
-// Paired relative gap (percent) of dqn-replay over `baseline`, per seed, then mean and CI.
-MeanCi paired_gap(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
-                  const std::map<std::string, nlohmann::json>& results, std::size_t value_index,
-                  const std::string& metric, const std::string& baseline) {
-  const auto ours = select_jobs(jobs, spec, value_index, "dqn-replay");
-  const auto theirs = select_jobs(jobs, spec, value_index, baseline);
-  std::vector<double> gaps;
-  for (std::size_t s = 0; s < std::min(ours.size(), theirs.size()); ++s) {
-    const double a = metric_of(results.at(ours[s]->key), metric);
-    const double b = metric_of(results.at(theirs[s]->key), metric);
-    if (std::abs(b) < 1e-12) continue;
-    const double gap = lower_is_better(metric) ? (b - a) / std::abs(b) : (a - b) / std::abs(b);
-    gaps.push_back(100.0 * gap);
+// One value per seed of `metric` for `algorithm` at axis point `value_index`, seed order.
+std::vector<double> seed_values(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                                const std::map<std::string, nlohmann::json>& results,
+                                std::size_t value_index, const std::string& algorithm,
+                                const std::string& metric) {
+  std::vector<double> out;
+  for (const JobSpec* job : select_jobs(jobs, spec, value_index, algorithm)) {
+    out.push_back(metric_of(results.at(job->key), metric));
   }
-  return mean_ci95(gaps);
+  return out;
 }
 
-std::string verdict(const MeanCi& gap) {
-  if (gap.n == 0) return "not measured";
-  if (gap.n >= 2 && gap.mean - gap.ci95_half_width > 0) return "**supported**";
-  if (gap.mean > 0) return "same direction, not significant";
-  return "**not supported**";
+std::size_t value_index_of(const ExperimentSpec& spec, double axis_value) {
+  return static_cast<std::size_t>(std::find(spec.values.begin(), spec.values.end(), axis_value) -
+                                  spec.values.begin());
+}
+
+// The baseline with the best mean over seeds of raw `metric` at point `value_index` (ties:
+// the first listed), or "" when the experiment has none. Raw, not normalised: Table III
+// divides each algorithm by its own last value.
+std::string strongest_baseline(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
+                               const std::map<std::string, nlohmann::json>& results,
+                               std::size_t value_index, const std::string& metric) {
+  std::string best;
+  double best_mean = 0.0;
+  const double sign = lower_is_better(metric) ? -1.0 : 1.0;
+  for (const auto& a : spec.algorithms) {
+    if (is_learning_algorithm(a)) continue;
+    const MeanCi m = mean_ci95(seed_values(spec, jobs, results, value_index, a, metric));
+    if (m.n == 0) continue;
+    if (best.empty() || sign * m.mean > sign * best_mean) {
+      best = a;
+      best_mean = m.mean;
+    }
+  }
+  return best;
+}
+
+// Agents against baselines: the words say which is better, not whether a claim holds.
+const char* comparison_word(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kSupported:
+      return "agent better";
+    case Outcome::kContradicted:
+      return "baseline better";
+    case Outcome::kInconclusive:
+      break;
+  }
+  return "inconclusive";
 }
 
 // Markdown table cells must not contain a bare '|' (as in "|P|").
@@ -114,7 +137,8 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
   md << "Source: `" << fs::path(spec.source_path).filename().string() << "`; sweep `" << spec.axis
      << "`; mean ± 95% CI over " << (series.empty() ? 0 : series.front().value.n)
      << " seeds (each the mean of its test episodes).";
-  if (spec.normalise_by_last) md << " Normalised by the value at the last axis point, as the paper.";
+  if (spec.normalise_by_last)
+    md << " Normalised by the value at the last axis point, as the paper.";
   md << "\n\n";
   for (std::size_t m = 0; m < spec.metrics.size(); ++m) {
     const std::string& metric = spec.metrics[m];
@@ -129,7 +153,8 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
     md << "| " << cell(spec.axis_label) << " |";
     for (const auto& a : spec.algorithms) {
       md << " " << a << " (ours) |";
-      if (paper_it != spec.paper_values.end() && paper_it->second.count(a)) md << " " << a << " (paper) |";
+      if (paper_it != spec.paper_values.end() && paper_it->second.count(a))
+        md << " " << a << " (paper) |";
     }
     md << "\n|---|";
     for (const auto& a : spec.algorithms) {
@@ -149,74 +174,82 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
       md << "\n";
     }
     md << "\n";
-    // The paper's claims: relative gaps of dqn-replay over a baseline at given points.
+    // The agents against the strongest baseline of each point (by mean over seeds).
+    std::vector<std::string> agents;
+    for (const auto& a : spec.algorithms) {
+      if (is_learning_algorithm(a)) agents.push_back(a);
+    }
+    const bool any_baseline = agents.size() < spec.algorithms.size();
+    if (!agents.empty() && any_baseline) {
+      md << "| " << cell(spec.axis_label) << " | strongest baseline |";
+      for (const auto& a : agents) md << " " << a << " vs it (paired, ± 95% CI) |";
+      md << "\n|---|---|";
+      for (std::size_t k = 0; k < agents.size(); ++k) md << "---|";
+      md << "\n";
+      for (std::size_t v = 0; v < spec.values.size(); ++v) {
+        const std::string best = strongest_baseline(spec, jobs, results, v, metric);
+        md << "| " << format_axis_value(spec.values[v]) << " | " << best << " |";
+        for (const auto& a : agents) {
+          if (best.empty()) {
+            md << " n/a |";
+            continue;
+          }
+          const PairedGap gap = paired_gap(metric, seed_values(spec, jobs, results, v, a, metric),
+                                           seed_values(spec, jobs, results, v, best, metric));
+          md << " " << gap_text(gap) << ": " << comparison_word(judge(gap.gap)) << " |";
+        }
+        md << "\n";
+      }
+      md << "\n";
+    }
+    // The paper's claims: gaps of dqn-replay over a baseline at given points.
     const auto gaps_it = spec.paper_gaps.find(metric);
     if (gaps_it != spec.paper_gaps.end()) {
-      md << "| claim (dqn-replay vs) | paper gap | our gap (paired, ± 95% CI) | verdict |\n"
-            "|---|---|---|---|\n";
+      md << "| claim: dqn-replay better than | paper's gap | our gap (paired, ± 95% CI) | "
+            "verdict | magnitude |\n|---|---|---|---|---|\n";
       for (const auto& [where, paper_gap] : gaps_it->second) {
         const auto at = where.find('@');
         const std::string baseline = where.substr(0, at);
-        const double axis_value = std::stod(where.substr(at + 1));
-        const auto vit = std::find(spec.values.begin(), spec.values.end(), axis_value);
-        if (vit == spec.values.end() ||
-            std::find(spec.algorithms.begin(), spec.algorithms.end(), baseline) ==
-                spec.algorithms.end()) {
-          continue;
-        }
-        const MeanCi gap = paired_gap(spec, jobs, results,
-                                      static_cast<std::size_t>(vit - spec.values.begin()),
-                                      metric, baseline);
+        const std::size_t v = value_index_of(spec, std::stod(where.substr(at + 1)));
+        const PairedGap gap =
+            paired_gap(metric, seed_values(spec, jobs, results, v, "dqn-replay", metric),
+                       seed_values(spec, jobs, results, v, baseline, metric));
         md << "| " << baseline << " at " << cell(spec.axis_label) << " = " << where.substr(at + 1)
-           << " | " << (lower_is_better(metric) ? "−" : "+") << fmt(paper_gap, 3) << "% "
-           << (lower_is_better(metric) ? "(lower)" : "(higher)") << " | "
-           << (gap.n ? fmt(gap.mean, 3) + "% ± " + fmt(gap.ci95_half_width, 2) + "%" : "n/a")
-           << " | " << verdict(gap) << " |\n";
+           << " | " << (paper_gap >= 0 ? "+" : "") << fmt(paper_gap, 3) << "% | " << gap_text(gap)
+           << (gap.baseline_near_zero ? " (absolute: baseline near 0)" : "") << " | "
+           << outcome_name(judge(gap.gap, paper_gap >= 0 ? 1 : -1)) << " | "
+           << magnitude_note(gap, paper_gap) << " |\n";
       }
       md << "\n";
     }
   }
-  // Table-specific claims of Sec. VI-B.
-  if (spec.name == "table2") {
-    const std::string metric = spec.metrics.front();
-    double best = -1e300, best_axis = 0.0;
-    for (double v : spec.values) {
-      const SeriesPoint* p = find_point(series, v, "dqn-replay", metric);
-      if (p && p->value.mean > best) best = p->value.mean, best_axis = v;
-    }
-    md << "Claim: dqn-replay's EE peaks at gamma = 0.7. Ours peaks at gamma = "
-       << format_axis_value(best_axis) << ": " << (best_axis == 0.7 ? "**supported**" : "**not supported**")
-       << " (differences between neighbouring gammas are within the CIs above unless they do not overlap).\n\n";
-    const auto vit = std::find(spec.values.begin(), spec.values.end(), 0.7);
-    if (vit != spec.values.end()) {
-      const MeanCi gap =
-          paired_gap(spec, jobs, results, static_cast<std::size_t>(vit - spec.values.begin()),
-                     metric, "dqn");
-      std::string paper_gap = "n/a";
-      const auto pv = spec.paper_values.find(metric);
-      if (pv != spec.paper_values.end() && pv->second.count("dqn-replay") && pv->second.count("dqn")) {
-        const std::size_t i = static_cast<std::size_t>(vit - spec.values.begin());
-        const double a = pv->second.at("dqn-replay")[i], b = pv->second.at("dqn")[i];
-        paper_gap = "+" + fmt(100 * (a - b) / b, 3) + "%";
+  // Claims along the axis (Sec. VI-B), as the experiment file states them.
+  for (const Claim& claim : spec.claims) {
+    std::vector<Outcome> parts;
+    std::string detail;
+    const auto values_at = [&](std::size_t v) {
+      return seed_values(spec, jobs, results, v, claim.algorithm, claim.metric);
+    };
+    if (claim.kind == "best_at") {
+      const std::size_t best = value_index_of(spec, claim.axis_value);
+      for (std::size_t v = 0; v < spec.values.size(); ++v) {
+        if (v == best) continue;
+        const PairedGap gap = paired_gap(claim.metric, values_at(best), values_at(v));
+        parts.push_back(judge(gap.gap));
+        detail += (detail.empty() ? "" : "; ") + std::string("vs ") +
+                  format_axis_value(spec.values[v]) + ": " + gap_text(gap);
       }
-      md << "Claim: at gamma = 0.7 dqn-replay is more energy efficient than dqn (paper: "
-         << paper_gap << "). Ours: "
-         << (gap.n ? fmt(gap.mean, 3) + "% ± " + fmt(gap.ci95_half_width, 2) + "%" : "n/a")
-         << ": " << verdict(gap) << ".\n\n";
+    } else {  // increasing
+      for (std::size_t v = 1; v < spec.values.size(); ++v) {
+        const PairedGap gap = paired_gap(claim.metric, values_at(v), values_at(v - 1));
+        parts.push_back(judge(gap.gap));
+        detail += (detail.empty() ? "" : "; ") + format_axis_value(spec.values[v - 1]) + " -> " +
+                  format_axis_value(spec.values[v]) + ": " + gap_text(gap);
+      }
     }
-  }
-  if (spec.name == "table3") {
-    const auto& rewards = spec.metrics.front();
-    bool increasing = true;
-    for (std::size_t v = 1; v < spec.values.size(); ++v) {
-      const SeriesPoint* a = find_point(series, spec.values[v - 1], "dqn-replay", rewards);
-      const SeriesPoint* b = find_point(series, spec.values[v], "dqn-replay", rewards);
-      if (!a || !b || b->value.mean < a->value.mean) increasing = false;
-    }
-    md << "Claim: the normalised reward grows as the AoI threshold is relaxed. Ours: "
-       << (increasing ? "**supported** (means increase monotonically)"
-                      : "**not supported** (means do not increase monotonically)")
-       << ".\n\n";
+    md << "Claim: " << claim.text << " Verdict: **" << outcome_name(judge_all(parts))
+       << "** (paired gaps, positive = the claim's direction, on the raw per-seed " << claim.metric
+       << ": " << detail << ").\n\n";
   }
   return md.str();
 }
@@ -291,8 +324,8 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
       }
     }
     for (const auto& s : all) {
-      if (everything || std::find(options.experiments.begin(), options.experiments.end(),
-                                  s.name) != options.experiments.end()) {
+      if (everything || std::find(options.experiments.begin(), options.experiments.end(), s.name) !=
+                            options.experiments.end()) {
         specs.push_back(s);
       }
     }
@@ -304,11 +337,12 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     per_experiment.push_back(
         experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides));
   }
-  const auto jobs = expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides);
+  const auto jobs =
+      expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides);
 
   RunnerOptions runner;
-  runner.threads = options.jobs > 0 ? options.jobs
-                                    : std::max(1u, std::thread::hardware_concurrency());
+  runner.threads =
+      options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   runner.results_dir = (fs::path(options.out_dir) / "jobs").string();
   runner.progress_bar = options.progress_bar;
   const MpiContext& mpi = mpi_context();
@@ -357,13 +391,13 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     }
     md << report_section(spec, per_experiment[e], by_key, series);
     for (std::size_t m = 0; m < spec.figures.size(); ++m) {
-      figure_index.push_back({{"name", spec.figures[m]},
-                              {"csv", spec.figures[m] + ".csv"},
-                              {"title", spec.title},
-                              {"xlabel", spec.axis_label},
-                              {"ylabel", spec.metric_labels.empty() ? spec.metrics[m]
-                                                                    : spec.metric_labels[m]},
-                              {"metric", spec.metrics[m]}});
+      figure_index.push_back(
+          {{"name", spec.figures[m]},
+           {"csv", spec.figures[m] + ".csv"},
+           {"title", spec.title},
+           {"xlabel", spec.axis_label},
+           {"ylabel", spec.metric_labels.empty() ? spec.metrics[m] : spec.metric_labels[m]},
+           {"metric", spec.metrics[m]}});
     }
   }
   // What the plotting script draws, so that it needs nothing but the output directory.
@@ -392,8 +426,8 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     }
     write_file_atomic((out / "training_curves.csv").string(), curves);
     md << "## Training curves and trajectories\n\n"
-       << "Test return (greedy on Q, fixed test episodes) against training episodes, "
-       << spec.name << " at " << spec.axis << " = " << format_axis_value(spec.values.back())
+       << "Test return (greedy on Q, fixed test episodes) against training episodes, " << spec.name
+       << " at " << spec.axis << " = " << format_axis_value(spec.values.back())
        << ":\n\n![training curves](figures/training_curves.png)\n\n";
     for (const auto& job : ejobs) {
       const auto& r = by_key.at(job.key);
@@ -411,7 +445,8 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   std::string figures_note;
   if (options.plot) {
 #ifdef UAVNAV_SOURCE_DIR
-    const std::string script = (fs::path(UAVNAV_SOURCE_DIR) / "scripts" / "plot_results.py").string();
+    const std::string script =
+        (fs::path(UAVNAV_SOURCE_DIR) / "scripts" / "plot_results.py").string();
 #else
     const std::string script = "scripts/plot_results.py";
 #endif
@@ -431,9 +466,10 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
         figures_note = "the plotting script failed; rerun: " + cmd;
       }
     } else {
-      figures_note = "python3 with matplotlib was not found, so no figures were drawn. Install "
-                     "it (scripts/bootstrap.sh, or apt-get install python3-matplotlib), then run: " +
-                     options.python + " " + script + " " + options.out_dir;
+      figures_note =
+          "python3 with matplotlib was not found, so no figures were drawn. Install "
+          "it (scripts/bootstrap.sh, or apt-get install python3-matplotlib), then run: " +
+          options.python + " " + script + " " + options.out_dir;
     }
   }
   if (!figures_note.empty()) std::fprintf(stderr, "uavnav reproduce: %s\n", figures_note.c_str());

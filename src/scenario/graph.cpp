@@ -1,4 +1,4 @@
-// Trajectory graph generation (model-notes, "Geometry and scenario"); docs/model.md.
+// Trajectory graph generation; docs/model.md (Modelling decisions, "Trajectory graph").
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -131,7 +131,7 @@ std::vector<std::vector<Link>> link_points(const Config& config, const std::vect
   const double max_link_m = config.propulsion.max_speed_mps * sc.slot_s;
   GraphBuilder g(points, sc.max_degree, max_link_m);
 
-  // 1. b first gets its num_uavs nearest feasible links (model-notes: b needs >= |U| links).
+  // 1. b first gets its num_uavs nearest feasible links (docs/model.md: b needs >= |U| links).
   for (int q : g.by_distance(kBsPoint)) {
     if (g.degree(kBsPoint) >= sc.num_uavs) break;
     if (g.can_link(kBsPoint, q)) g.link(kBsPoint, q);

@@ -1,4 +1,4 @@
-// Per-episode layout: IoT devices and UAV start points (model-notes; Sec. V-A "randomly
+// Per-episode layout: IoT devices and UAV start points (docs/model.md; Sec. V-A "randomly
 // assigned for each trial"); and the scenario JSON of `uavnav scenario --json`.
 #include <nlohmann/json.hpp>
 #include <numeric>

@@ -1,6 +1,6 @@
 // Table-driven reference cases (ns-3 style) for the mmWave backhaul, eqs. (6)-(8).
 // Expected values come from tests/reference/physics_reference.py (50-digit mpmath, written from
-// model-notes, not from the C++ code); regenerate with
+// docs/model.md (Modelling decisions), not from the C++ code); regenerate with
 //   python3 tests/reference/physics_reference.py
 // and paste the rows. Tolerance: relative 1e-12 (reference and code agree to about 1e-14
 // here, so this leaves room for other libm versions); zeros are compared exactly.

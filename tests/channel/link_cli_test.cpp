@@ -1,6 +1,6 @@
 // End-to-end checks of `uavnav link` and `uavnav propulsion`: run the built binary, parse its
-// JSON and compare with the formulas of shared/design/model-notes.md recomputed here (not with
-// the library functions), to relative 1e-6; bad input must exit with status 2 and say why.
+// JSON and compare with the formulas of docs/model.md (Modelling decisions), recomputed here (not
+// with the library functions), to relative 1e-6; bad input must exit with status 2 and say why.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -52,7 +52,7 @@ void ExpectRel(const nlohmann::json& j, const char* key, double expected) {
 
 double Dbm2W(double dbm) { return std::pow(10.0, dbm / 10.0) / 1000.0; }
 
-// model-notes "IoT -> UAV uplink", interference-free, default parameters unless given.
+// Uplink of docs/model.md, interference-free, default parameters unless given.
 void CheckUplink(double h, double d, double freq_hz = 2e9, double tx_dbm = 20.0,
                  double noise_dbm = -100.0, double band_hz = 20e6, int devices = 100,
                  const std::string& extra = "") {
@@ -77,7 +77,7 @@ void CheckUplink(double h, double d, double freq_hz = 2e9, double tx_dbm = 20.0,
   ExpectRel(j, "rate_bps", rate);
 }
 
-// model-notes "backhaul": Friis with the square, capacity 0 beyond the horizontal range.
+// Backhaul of docs/model.md: Friis with the square, capacity 0 beyond the horizontal range.
 void CheckBackhaul(double h, double d, double freq_hz = 28e9, double tx_dbm = 20.0,
                    double gain_dbi = 10.0, double band_hz = 2e9, const std::string& extra = "") {
   const std::string args = "link --kind backhaul --height-m " + std::to_string(h) +

@@ -119,9 +119,9 @@ TEST(ConfigSchema, CoversEveryFieldOfConfigHpp) {
 
 // Every key reaches its field: changing it changes equality, TOML and JSON.
 TEST(ConfigSchema, EveryKeyIsReadWrittenAndCompared) {
-  const std::vector<std::string> candidates = {"1",         "2",        "3",       "0.5",  "7",
-                                               "\"paper\"", "\"sgd\"",  "\"mse\"", "1000", "0",
-                                               "\"valid\"", "\"none\"", "\"env\""};
+  const std::vector<std::string> candidates = {"1",         "2",        "3",       "0.5",      "7",
+                                               "\"paper\"", "\"sgd\"",  "\"mse\"", "1000",     "0",
+                                               "\"valid\"", "\"none\"", "\"env\"", "\"first\""};
   const Config defaults;
   for (const ConfigKeyInfo& k : config_schema()) {
     bool changed = false;

@@ -1,6 +1,6 @@
 // Table-driven reference cases (ns-3 style) for fixed-wing propulsion, eqs. (9)-(11) with
-// Zeng & Zhang's model as model-notes fixes it. Expected values come from
-// tests/reference/physics_reference.py (50-digit mpmath, written from model-notes, not from the
+// Zeng & Zhang's model as docs/model.md fixes it. Expected values come from
+// tests/reference/physics_reference.py (50-digit mpmath, written from docs/model.md, not from the
 // C++ code); regenerate with
 //   python3 tests/reference/physics_reference.py
 // and paste the rows. Tolerance: relative 1e-12 (reference and code agree to about 1e-14
@@ -65,7 +65,7 @@ struct FlyCase {
 };
 const FlyCase kFlySlot[] = {
     {0, kLoiter, 6, 29.999400029998200, 0.0, 100.00199994000280, 600.01199964001680},  // loiter
-    // model-notes: 350 / 450 / 600 m links cost about 1.4 / 2.6 / 5.7 kJ from loitering.
+    // docs/model.md: 350 / 450 / 600 m links cost about 1.4 / 2.6 / 5.7 kJ from loitering.
     {350, kLoiter, 6, 58.333333333333333, 4.7223222172225222, 231.33436263762803,
      1388.0061758257682},
     {450, kLoiter, 6, 75.000000000000000, 5.0000000000000000, 428.46549614743857,

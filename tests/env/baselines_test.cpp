@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <set>
+#include <tuple>
 #include <vector>
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/shaping.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/scenario/scenario.hpp"
 
@@ -30,56 +32,214 @@ std::vector<int> legal_actions(const State& state) {
   return out;
 }
 
-// Brute force: step a fresh clone for every legal action; argmax, lowest index on ties.
-int brute_force_greedy(const State& state, double* best_reward, bool* rewards_differ) {
-  int best = -1;
-  double best_r = 0.0;
-  std::set<double> seen;
-  for (const int a : legal_actions(state)) {
-    std::unique_ptr<State> copy = state.clone();
-    const double r = copy->apply_action(a);
-    seen.insert(r);
-    if (best < 0 || r > best_r) {
-      best = a;
-      best_r = r;
-    }
-  }
-  *best_reward = best_r;
-  *rewards_differ = seen.size() > 1;
-  return best;
+// What one action scores for greedy, computed here from a fresh clone and the step record.
+struct Score {
+  int action;
+  double reward, ee, aoi;
+};
+
+// The immediate reward greedy-shaped decides on, recomputed from its definition (docs/agents.md):
+// eq. (19) + alpha_1 c per point covered in the slot; at the final slot (16) is given back.
+double shaped_by_hand(const UavState& before, const UavState& after, double reward) {
+  const MdpConfig& mdp = before.game().config().mdp;
+  const double c = mdp.alpha1 * mdp.coverage_penalty_per_point;
+  reward += c * (before.uncovered_points() - after.uncovered_points());
+  if (after.is_terminal()) reward += c * after.uncovered_points();
+  return reward;
 }
 
-TEST(GreedyPolicy, PicksTheArgmaxOfImmediateReward) {
-  const UavGame game(small_config(10), 7);
-  GreedyPolicy greedy;
-  RandomSafePolicy mover(game);
-  int states_with_distinct_rewards = 0;
-  for (int episode = 0; episode < 3; ++episode) {
-    std::unique_ptr<UavState> state = game.new_state(100 + episode);
-    mover.begin_episode(100 + episode);
-    for (int slot = 0; slot < 12 && !state->is_terminal(); ++slot) {
-      const std::vector<float> before = [&] {
-        std::vector<float> obs(static_cast<std::size_t>(game.observation_size()));
-        state->observation(obs);
-        return obs;
-      }();
-      double expected_reward = 0.0;
-      bool differ = false;
-      const int expected = brute_force_greedy(*state, &expected_reward, &differ);
-      const int chosen = greedy.select_action(*state);
-      EXPECT_EQ(chosen, expected) << "episode " << episode << " slot " << slot;
-      EXPECT_DOUBLE_EQ(greedy.last_best_reward(), expected_reward);
-      if (differ) ++states_with_distinct_rewards;
-      // Deciding must not change the state.
-      std::vector<float> after(before.size());
-      state->observation(after);
-      EXPECT_EQ(before, after);
-      EXPECT_EQ(state->time_slot(), slot);
-      // Move on along a random-safe trajectory, so that later slots are varied states.
+// Over the agents' action set: the valid actions that keep (15), or all valid ones.
+std::vector<Score> enumerate_scores(const UavState& state, bool shaped) {
+  std::vector<int> actions;
+  for (const int a : legal_actions(state)) {
+    if (!state.would_violate_trajectory(a)) actions.push_back(a);
+  }
+  if (actions.empty()) actions = legal_actions(state);
+  std::vector<Score> out;
+  for (const int a : actions) {
+    std::unique_ptr<State> copy = state.clone();
+    auto& uav = dynamic_cast<UavState&>(*copy);
+    double r = uav.apply_action(a);
+    if (shaped) r = shaped_by_hand(state, uav, r);
+    out.push_back({a, r, uav.last_step().ee_bit_per_j, uav.last_step().mean_normalised_aoi});
+  }
+  return out;
+}
+
+// The lexicographic maximum of (reward, EE, -AoI), lowest index among equal triples.
+int lexicographic_best(const std::vector<Score>& scores) {
+  const auto key = [](const Score& s) { return std::make_tuple(s.reward, s.ee, -s.aoi); };
+  const Score* best = &scores.front();
+  for (const Score& s : scores) {
+    if (key(s) > key(*best)) best = &s;  // strict: equal triples keep the first (lowest index)
+  }
+  return best->action;
+}
+
+// Property test over many random states: greedy's (reward, EE, -AoI) is the lexicographic
+// maximum over the valid actions, and deciding leaves the state unchanged.
+TEST(GreedyPolicy, PicksTheLexicographicMaximumOfRewardEeAndAoi) {
+  for (const bool shaped : {false, true}) {
+    int states = 0, tied_states = 0;
+    for (const int points : {6, 10, 14}) {
+      const UavGame game(small_config(points), 7 + points);
+      GreedyPolicy greedy(GreedyOptions{TieBreak::kEe, shaped});
+      RandomSafePolicy mover(game);
+      for (int episode = 0; episode < 4; ++episode) {
+        std::unique_ptr<UavState> state = game.new_state(100 + episode);
+        mover.begin_episode(100 + episode);
+        greedy.begin_episode(100 + episode);
+        for (int slot = 0; !state->is_terminal(); ++slot) {
+          std::vector<float> before(static_cast<std::size_t>(game.observation_size()));
+          state->observation(before);
+          const std::vector<Score> scores = enumerate_scores(*state, shaped);
+          const int expected = lexicographic_best(scores);
+          const int chosen = greedy.select_action(*state);
+          ASSERT_EQ(chosen, expected) << "shaped " << shaped << " |P| " << points << " episode "
+                                      << episode << " slot " << slot;
+          const auto best = std::find_if(scores.begin(), scores.end(),
+                                         [&](const Score& s) { return s.action == chosen; });
+          EXPECT_EQ(greedy.last_best_reward(), best->reward);
+          EXPECT_EQ(greedy.last_best_ee_bit_per_j(), best->ee);
+          EXPECT_EQ(greedy.last_best_mean_aoi(), best->aoi);
+          const int at_best =
+              static_cast<int>(std::count_if(scores.begin(), scores.end(), [&](const Score& s) {
+                return s.reward == best->reward;
+              }));
+          if (at_best > 1) ++tied_states;
+          ++states;
+          std::vector<float> after(before.size());
+          state->observation(after);
+          EXPECT_EQ(before, after);
+          EXPECT_EQ(state->time_slot(), slot);
+          // Move on along a random-safe trajectory, so that later slots are varied states.
+          state->apply_action(mover.select_action(*state));
+        }
+      }
+    }
+    // The property must be exercised where it matters: states with tied best rewards.
+    EXPECT_GT(tied_states, states / 10) << "shaped " << shaped;
+  }
+}
+
+// The ee rule's order, table-driven: reward first, then EE, then the lower AoI; equal
+// scores are never preferred, so the lower index keeps its place.
+TEST(GreedyPolicy, EeRuleOrdersByRewardThenEeThenLowerAoi) {
+  struct Case {
+    GreedyScore candidate, incumbent;
+    bool prefers;
+  };
+  const Case cases[] = {
+      {{0.2, 10.0, 0.9}, {0.1, 99.0, 0.1}, true},  // higher reward wins outright
+      {{0.1, 99.0, 0.1}, {0.2, 10.0, 0.9}, false},
+      {{0.0, 500.0, 0.9}, {0.0, 400.0, 0.1}, true},  // tie at 0: higher EE
+      {{0.0, 400.0, 0.1}, {0.0, 500.0, 0.9}, false},
+      {{0.0, 400.0, 0.3}, {0.0, 400.0, 0.4}, true},  // tie in reward and EE: lower AoI
+      {{0.0, 400.0, 0.4}, {0.0, 400.0, 0.3}, false},
+      {{-1.0, 0.0, 0.5}, {-1.0, 0.0, 0.5}, false},  // equal: the incumbent (lower index) stays
+  };
+  for (const Case& c : cases) {
+    EXPECT_EQ(ee_rule_prefers(c.candidate, c.incumbent), c.prefers)
+        << c.candidate.reward << " " << c.candidate.ee_bit_per_j << " " << c.candidate.mean_aoi;
+  }
+}
+
+// A constructed tie: with mdp.aoi_threshold = 0, (18) breaks in every slot, so every action
+// that keeps (15) and (17) pays exactly 0 under eq. (19); they differ in EE. The ee rule picks
+// the highest EE among them; the old first rule picks joint action 0 (every UAV stays).
+TEST(GreedyPolicy, BreaksTiesAtZeroRewardByTheHighestEe) {
+  Config config = small_config(10);
+  config.mdp.aoi_threshold = 0.0;
+  config.mdp.ee_threshold = 0.0;
+  const UavGame game(config, 5);
+  int states = 0, staying_not_best = 0;
+  for (int episode = 0; episode < 5; ++episode) {
+    std::unique_ptr<UavState> state = game.new_state(900 + episode);
+    RandomSafePolicy mover(game);
+    mover.begin_episode(900 + episode);
+    for (int slot = 0; slot < 20 && !state->is_terminal(); ++slot) {
+      const std::vector<Score> scores = enumerate_scores(*state, false);
+      double best_ee = -1.0;
+      std::set<double> tied_ees;
+      for (const Score& s : scores) {
+        ASSERT_LE(s.reward, 0.0);  // nothing can pay while (18) is broken
+        if (s.reward != 0.0) continue;
+        tied_ees.insert(s.ee);
+        best_ee = std::max(best_ee, s.ee);
+      }
+      ASSERT_GT(tied_ees.size(), 1u) << "the tied actions must differ in EE";
+      GreedyPolicy by_ee(GreedyOptions{TieBreak::kEe, false});
+      const int chosen = by_ee.select_action(*state);
+      EXPECT_EQ(by_ee.last_best_reward(), 0.0);
+      EXPECT_EQ(by_ee.last_best_ee_bit_per_j(), best_ee);
+      GreedyPolicy first(GreedyOptions{TieBreak::kFirst, false});
+      EXPECT_EQ(first.select_action(*state), 0);
+      staying_not_best += chosen != 0 ? 1 : 0;
+      ++states;
       state->apply_action(mover.select_action(*state));
     }
   }
-  EXPECT_GT(states_with_distinct_rewards, 5) << "the check needs states where rewards differ";
+  // The two rules must differ somewhere, or the test could not tell them apart.
+  EXPECT_GT(staying_not_best, states / 10);
+}
+
+// The random rule: always an action of the highest reward, deterministic per episode seed,
+// and not always the same one among ties.
+TEST(GreedyPolicy, RandomTieBreakIsSeededAndStaysAmongTheBest) {
+  const UavGame game(small_config(14), 3);
+  auto play = [&](std::uint64_t seed, std::set<int>* distinct_ties) {
+    GreedyPolicy greedy(GreedyOptions{TieBreak::kRandom, false});
+    std::unique_ptr<UavState> state = game.new_state(seed);
+    greedy.begin_episode(seed);
+    std::vector<int> actions;
+    while (!state->is_terminal()) {
+      const std::vector<Score> scores = enumerate_scores(*state, false);
+      double best = scores.front().reward;
+      for (const Score& s : scores) best = std::max(best, s.reward);
+      const int a = greedy.select_action(*state);
+      const auto it =
+          std::find_if(scores.begin(), scores.end(), [&](const Score& s) { return s.action == a; });
+      EXPECT_EQ(it->reward, best);
+      if (distinct_ties != nullptr &&
+          std::count_if(scores.begin(), scores.end(),
+                        [&](const Score& s) { return s.reward == best; }) > 1) {
+        distinct_ties->insert(a);
+      }
+      actions.push_back(a);
+      state->apply_action(a);
+    }
+    return actions;
+  };
+  std::set<int> tied_choices;
+  const std::vector<int> first = play(77, &tied_choices);
+  EXPECT_EQ(play(77, nullptr), first);
+  EXPECT_NE(play(78, nullptr), first);
+  EXPECT_GT(tied_choices.size(), 2u);
+}
+
+// Under coverage shaping an episode's shaped return is its eq. (19) return plus alpha_1 c
+// times the points uncovered at the start (docs/agents.md).
+TEST(CoverageShaping, ShapedReturnIsTheReturnPlusTheInitialUncoveredPenalty) {
+  for (const int points : {6, 14}) {
+    Config config = small_config(points);
+    config.mdp.coverage_penalty_per_point = 1.5;
+    const UavGame game(config, 21);
+    RandomSafePolicy mover(game);
+    for (int episode = 0; episode < 5; ++episode) {
+      std::unique_ptr<UavState> state = game.new_state(300 + episode);
+      mover.begin_episode(300 + episode);
+      const int uncovered_at_start = state->uncovered_points();
+      double shaped = 0.0, plain = 0.0;
+      while (!state->is_terminal()) {
+        const int before = state->uncovered_points();
+        const double r = state->apply_action(mover.select_action(*state));
+        plain += r;
+        shaped += coverage_shaped_reward(*state, r, before);
+      }
+      EXPECT_NEAR(shaped, plain + 1.5 * uncovered_at_start, 1e-9);
+      EXPECT_NEAR(plain, state->metrics().cumulative_reward, 1e-9);
+    }
+  }
 }
 
 TEST(GreedyPolicy, ChoiceEqualsTheRewardOfApplyingIt) {
@@ -298,6 +458,10 @@ TEST(MakeBaselinePolicy, KnowsEveryNameAndRejectsOthers) {
   for (const std::string& name : baseline_policy_names()) {
     EXPECT_EQ(make_baseline_policy(name, game)->name(), name);
   }
+  Config bad = small_config(6);
+  bad.baseline.greedy_tie_break = "best";
+  const UavGame bad_game(bad, 1);
+  EXPECT_THROW(make_baseline_policy("greedy", bad_game), ConfigError);
   try {
     make_baseline_policy("greediest", game);
     FAIL() << "expected ConfigError";

@@ -23,7 +23,7 @@ using scenario::TrajectoryGraph;
 constexpr double kC = 299792458.0;
 constexpr double kPi = 3.14159265358979323846;
 
-// Independent re-derivation of eqs. (1)-(3) (model-notes), in watts.
+// Independent re-derivation of eqs. (1)-(3) (docs/model.md), in watts.
 double ref_rx_w(const Config& c, double h, double ground) {
   const double theta = ground == 0.0 ? 90.0 : std::atan(h / ground) * 180.0 / kPi;
   const double plos =

@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/error.hpp"
 #include "uavnav/experiments/experiment.hpp"
 
 namespace uavnav::experiments {
@@ -62,9 +64,17 @@ TEST(Reproduce, SameOutputsForOneAndTwoThreads) {
   const auto r2 = run_command(sweep(two, "--jobs 2"));
   ASSERT_EQ(r2.status, 0) << r2.output;
   expect_same_outputs(one, two);
+  // The report gives verdicts only in the three words of the rule, and names the strongest
+  // baseline at each point.
+  const std::string report = read_file((one / "report.md").string());
+  EXPECT_NE(report.find("strongest baseline"), std::string::npos);
+  EXPECT_NE(report.find("Verdict: **"), std::string::npos);
+  EXPECT_EQ(report.find("not supported"), std::string::npos);
+  EXPECT_EQ(report.find("same direction"), std::string::npos);
   // 2 points x 3 algorithms x 2 seeds.
   int job_files = 0;
-  for (const auto& e : fs::directory_iterator(one / "jobs")) job_files += e.path().extension() == ".json";
+  for (const auto& e : fs::directory_iterator(one / "jobs"))
+    job_files += e.path().extension() == ".json";
   EXPECT_EQ(job_files, 12);
 }
 
@@ -95,9 +105,10 @@ TEST(Reproduce, MpiTwoRanksGiveTheThreadedResult) {
   const auto threaded = fresh_dir("threaded"), mpi = fresh_dir("mpi");
   ASSERT_EQ(run_command(sweep(threaded, "--jobs 2")).status, 0);
   // LeakSanitizer reports OpenMPI's own allocations; they are not ours.
-  const auto r = run_command("ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root "
-                             "--oversubscribe -np 2 " +
-                             sweep(mpi, "--jobs 1"));
+  const auto r = run_command(
+      "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root "
+      "--oversubscribe -np 2 " +
+      sweep(mpi, "--jobs 1"));
   ASSERT_EQ(r.status, 0) << r.output;
   expect_same_outputs(threaded, mpi);
 }
@@ -113,8 +124,65 @@ TEST(Reproduce, BadInputIsRefusedWithStatus2) {
   EXPECT_FALSE(fs::exists(out / "runs.json"));
 }
 
+// Writes an experiment file: the tiny sweep with `extra` appended.
+std::string tiny_with(const std::string& name, const std::string& extra) {
+  const fs::path path = fs::temp_directory_path() / ("uavnav_experiment_" + name + ".toml");
+  write_file_atomic(path.string(), read_file(sweep_file()) + extra);
+  return path.string();
+}
+
+void expect_refused(const std::string& path, const std::string& needle) {
+  try {
+    (void)load_experiment(path);
+    ADD_FAILURE() << "expected ConfigError for " << needle;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Experiment, ClaimsAndPaperGapsNameOnlyWhatTheExperimentHas) {
+  expect_refused(tiny_with("gap_algo", "\n[paper_gaps.mean_aoi]\n\"patrol@8\" = 1.0\n"),
+                 "patrol@8");
+  expect_refused(tiny_with("gap_value", "\n[paper_gaps.mean_aoi]\n\"greedy@9\" = 1.0\n"),
+                 "greedy@9");
+  expect_refused(tiny_with("gap_metric", "\n[paper_gaps.energy_j]\n\"greedy@8\" = 1.0\n"),
+                 "energy_j");
+  expect_refused(tiny_with("claim_kind",
+                           "\n[[claim]]\nkind = \"peak\"\nmetric = \"mean_aoi\"\n"
+                           "algorithm = \"greedy\"\n"),
+                 "peak");
+  expect_refused(tiny_with("claim_value",
+                           "\n[[claim]]\nkind = \"best_at\"\nmetric = "
+                           "\"mean_aoi\"\nalgorithm = \"greedy\"\naxis_value = 7\n"),
+                 "axis_value = 7");
+  const ExperimentSpec ok = load_experiment(sweep_file());
+  ASSERT_EQ(ok.claims.size(), 1u);
+  EXPECT_EQ(ok.claims[0].kind, "increasing");
+  EXPECT_EQ(ok.paper_gaps.at("cumulative_reward").at("greedy@8"), 5.0);
+}
+
+// Seeds are base + index (the seed of `uavnav train --seed`); a baseline's job does not
+// depend on the [agent] section, so Table II's gammas share one greedy job per seed.
+TEST(Experiment, SeedsAreConsecutiveAndBaselineJobsIgnoreTheAgent) {
+  const auto specs =
+      load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  for (const auto& s : specs) {
+    if (s.name != "table2") continue;
+    const auto jobs = experiment_jobs(s, /*quick=*/true, 1001, 3, {});
+    std::set<std::string> greedy_keys, agent_keys;
+    for (const auto& j : jobs) {
+      EXPECT_EQ(j.seed, 1001u + static_cast<std::uint64_t>(j.seed_index));
+      if (j.algorithm == "greedy") greedy_keys.insert(j.key);
+      if (j.algorithm == "dqn-replay") agent_keys.insert(j.key);
+    }
+    EXPECT_EQ(greedy_keys.size(), 3u);                   // one per seed
+    EXPECT_EQ(agent_keys.size(), 3u * s.values.size());  // one per seed and gamma
+  }
+}
+
 TEST(Reproduce, ShippedExperimentFilesLoad) {
-  const auto specs = load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  const auto specs =
+      load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
   ASSERT_EQ(specs.size(), 4u);
   const auto jobs = expand_jobs(specs, /*quick=*/true, 1, 0, {});
   // Shared points deduplicate: the |P| = 14 point of fig3-7 equals fig8's threshold 0.7 and

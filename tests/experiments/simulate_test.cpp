@@ -157,6 +157,45 @@ TEST(SimulateCli, SetOverridesTheConfig) {
   EXPECT_EQ(j["metrics"]["slots"]["mean"], 10.0);
 }
 
+// The greedy of `simulate` is the fair one by default; --set selects the old tie rule, and
+// the two differ (the old rule idles when rewards tie).
+TEST(SimulateCli, GreedyTieRuleIsAConfigKey) {
+  const std::string args = "simulate --policy greedy --points 10 --episodes 3 --seed 1 --json";
+  const CliResult fair = run_cli(args);
+  const CliResult explicit_ee = run_cli(args + " --set baseline.greedy_tie_break=ee");
+  const CliResult first = run_cli(args + " --set baseline.greedy_tie_break=first");
+  ASSERT_EQ(fair.exit_status, 0);
+  ASSERT_EQ(first.exit_status, 0);
+  EXPECT_EQ(fair.out, explicit_ee.out);
+  EXPECT_NE(fair.out, first.out);
+  EXPECT_EQ(run_cli(args + " --set baseline.greedy_tie_break=best").exit_status, 2);
+}
+
+// scenario.graph_seed fixes the graph apart from the run seed: the same graph, other test
+// episodes.
+TEST(Simulate, GraphSeedSetsTheGraphApartFromTheTestEpisodes) {
+  Config config;
+  config.scenario.num_points = 10;
+  config.scenario.graph_seed = 5;
+  const env::UavGame pinned(config, 7);
+  Config plain_config;
+  plain_config.scenario.num_points = 10;
+  const env::UavGame of_seed_5(plain_config, 5), of_seed_7(plain_config, 7);
+  const auto coordinates = [](const env::UavGame& g) {
+    std::vector<double> xy;
+    for (const auto& p : g.graph().points) {
+      xy.push_back(p.x_m);
+      xy.push_back(p.y_m);
+    }
+    return xy;
+  };
+  EXPECT_EQ(coordinates(pinned), coordinates(of_seed_5));
+  EXPECT_NE(coordinates(pinned), coordinates(of_seed_7));
+  const SimulateReport a = simulate(config, "greedy", 3, 7);
+  const SimulateReport b = simulate(plain_config, "greedy", 3, 5);
+  EXPECT_NE(a.metrics.front().value.mean, b.metrics.front().value.mean);  // other episodes
+}
+
 TEST(SimulateCli, BadArgumentsExitWithStatus2) {
   EXPECT_EQ(run_cli("simulate --policy oracle --episodes 1").exit_status, 2);
   EXPECT_EQ(run_cli("simulate --episodes 1").exit_status, 2);  // --policy is required

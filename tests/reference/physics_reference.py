@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Independent reference values for tests/channel and tests/energy (uavnav physics layer).
 
-Written from shared/design/model-notes.md and the paper's eqs. (1)-(11), not from the C++
-code, in 50-digit mpmath arithmetic. Prints C++ table rows that are pasted into
+Written from docs/model.md (Modelling decisions) and eqs. (1)-(11) of arXiv:2003.04816, not
+from the C++ code, in 50-digit mpmath arithmetic. Prints C++ table rows that are pasted into
 tests/channel/air_to_ground_test.cpp, tests/channel/backhaul_test.cpp and
 tests/energy/propulsion_test.cpp.
 
@@ -15,7 +15,7 @@ mp.dps = 50
 C = mpf(299792458)
 G = mpf("9.8")
 
-# Uplink defaults (model-notes "IoT -> UAV uplink").
+# Uplink defaults (docs/model.md, Modelling decisions).
 UL_F = mpf("2e9")
 UL_BW = mpf("20e6")
 UL_TX_DBM = mpf(20)
@@ -26,7 +26,7 @@ LOS_B = mpf("0.16")
 ETA_LOS = mpf(1)
 ETA_NLOS = mpf(20)
 
-# Backhaul defaults (model-notes "backhaul").
+# Backhaul defaults (docs/model.md, Modelling decisions).
 BH_F = mpf("28e9")
 BH_BW = mpf("2e9")
 BH_TX_DBM = mpf(20)
@@ -34,7 +34,7 @@ BH_GAIN_DBI = mpf(10)
 BH_NOISE_DBM = mpf(-100)
 BH_RANGE = mpf(300)
 
-# Propulsion defaults (model-notes "Propulsion").
+# Propulsion defaults (docs/model.md, Modelling decisions).
 K1 = mpf("9.26e-4")
 K2 = mpf(2250)
 V_MAX = mpf(100)

@@ -1,4 +1,4 @@
-// IoT device -> UAV-BS uplink: eqs. (1)-(5) of the paper, as model-notes fixes them.
+// IoT device -> UAV-BS uplink: eqs. (1)-(5) of the paper, as docs/model.md fixes them.
 #pragma once
 
 #include <cstdint>
@@ -32,8 +32,7 @@ double uplink_rate_bps(double sinr_linear, double subchannel_bandwidth_hz,
 
 // Max-SINR association (Sec. III): index of the largest sinr among candidates with
 // eligible[k] != 0 (within coverage); -1 when none is eligible. Ties go to the lowest index.
-int associate_max_sinr(std::span<const double> sinr_by_uav,
-                       std::span<const std::uint8_t> eligible);
+int associate_max_sinr(std::span<const double> sinr_by_uav, std::span<const std::uint8_t> eligible);
 
 // Interference-free link budget, for `uavnav link --kind uplink`.
 struct UplinkBudget {

@@ -1,4 +1,4 @@
-// UAV-BS -> ground BS mmWave backhaul: eqs. (6)-(8), as model-notes fixes them.
+// UAV-BS -> ground BS mmWave backhaul: eqs. (6)-(8), as docs/model.md fixes them.
 #pragma once
 
 #include "uavnav/core/config.hpp"

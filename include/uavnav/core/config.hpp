@@ -1,5 +1,5 @@
 // The one typed configuration of a uavnav run: every parameter of the paper's Table I and of
-// shared/design/model-notes.md, with the paper's values as defaults and units in the names.
+// docs/model.md (Modelling decisions), with the paper's values as defaults and units in the names.
 // Serialisation (TOML, JSON), overrides (--set key=value) and validation live in config_io.cpp;
 // the schema there is the single list of keys, types, ranges and documentation.
 #pragma once
@@ -24,6 +24,7 @@ struct ScenarioConfig {
   double uav_altitude_max_m = 250.0; // Table I
   double slot_s = 6.0;               // slot length
   int horizon_slots = 60;            // T
+  int graph_seed = -1;               // -1: the run's seed; else the trajectory graph's own seed
 };
 
 struct UplinkConfig {
@@ -65,7 +66,7 @@ struct DataConfig {
 
 struct MdpConfig {
   double aoi_threshold = 0.7;            // normalised AoI threshold of constraint (18)
-  double aoi_ref_slots = 20.0;           // AoI normalisation (model-notes: T/3)
+  double aoi_ref_slots = 20.0;           // AoI normalisation (docs/model.md: T/3)
   double ee_threshold = 0.01;            // normalised EE threshold eta_th of (17)
   double ee_ref_bit_per_j = 0.0;         // EE normalisation; 0 = derived (docs/model.md)
   double alpha1 = 1.0;                   // reward coefficient of eq. (19)
@@ -94,6 +95,12 @@ struct AgentConfig {
   std::string features = "moves";    // "moves": env observation + per-(UAV, move) features
 };
 
+// The policies without learning (docs/model.md, "Policies without learning").
+struct BaselineConfig {
+  std::string greedy_tie_break = "ee";  // "ee", "random" or "first" (lowest index)
+  int patrol_dwell_slots = 3;           // slots the patrol stays at each target
+};
+
 struct Config {
   ScenarioConfig scenario;
   UplinkConfig uplink;
@@ -102,6 +109,7 @@ struct Config {
   DataConfig data;
   MdpConfig mdp;
   AgentConfig agent;
+  BaselineConfig baseline;
 };
 
 }  // namespace uavnav

@@ -1,4 +1,4 @@
-// Fixed-wing propulsion energy: eqs. (9)-(11), Zeng & Zhang 2017, as model-notes fixes them.
+// Fixed-wing propulsion energy: eqs. (9)-(11), Zeng & Zhang 2017, as docs/model.md fixes them.
 #pragma once
 
 #include "uavnav/core/config.hpp"

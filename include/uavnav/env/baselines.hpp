@@ -1,5 +1,5 @@
-// Policies without learning (docs/model.md): random, random-safe, stay, greedy and
-// patrol. All are deterministic given the episode seed passed to begin_episode.
+// Policies without learning (docs/model.md): random, random-safe, stay, patrol, greedy and
+// greedy-shaped. All are deterministic given the episode seed passed to begin_episode.
 #pragma once
 
 #include <cstdint>
@@ -9,11 +9,9 @@
 
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/policy.hpp"
+#include "uavnav/env/uav_env.hpp"
 
 namespace uavnav::env {
-
-class UavGame;
-class UavState;
 
 // Uniform over the valid joint actions; its stream is derive_seed(episode_seed, kPolicy).
 class RandomPolicy : public Policy {
@@ -53,21 +51,59 @@ class StayPolicy : public Policy {
   std::string name() const override { return "stay"; }
 };
 
-// The paper's greedy baseline (Sec. VI): each slot, the valid joint action with the largest
-// immediate reward (eq. 19), found by stepping a copy of the state for every valid joint
-// action. Ties go to the lowest joint-action index. The scratch state is allocated at the
-// first decision and reused (copy_from) afterwards.
+// How greedy orders joint actions whose immediate rewards are equal (baseline.greedy_tie_break).
+// Under eq. (19) every action pays exactly 0 once (18) is broken, so ties are the normal case.
+enum class TieBreak {
+  kEe,      // higher slot EE (eq. 12), then lower mean normalised AoI, then lower index
+  kRandom,  // uniform among the tied actions, from the policy's seeded stream
+  kFirst,   // lowest joint-action index (= every UAV stays when all tie); kept for old runs
+};
+TieBreak parse_tie_break(const std::string& name);  // "ee" | "random" | "first"; ConfigError
+
+// What one candidate action scores for greedy, and the ee rule's strict order on it:
+// lexicographic in (reward, EE, -AoI). Equal scores are not preferred (the lower index stays).
+struct GreedyScore {
+  double reward = 0.0;
+  double ee_bit_per_j = 0.0;
+  double mean_aoi = 0.0;
+};
+bool ee_rule_prefers(const GreedyScore& candidate, const GreedyScore& incumbent);
+
+// The paper's greedy baseline (Sec. VI): each slot, the joint action with the largest
+// immediate reward of eq. (19), found by stepping a scratch copy of the state (copy_from)
+// for every action of the agents' set A_{s_t} (valid and keeping (15); every valid action
+// when none keeps it); ties by `tie_break`. With `coverage_shaping` (greedy-shaped)
+// the immediate reward is the one the agents train on: (16)'s penalty credited when a point
+// is first covered (coverage_shaped_reward). Needs a UavState; it sees the whole simulator
+// state through its clone (buffers, ages, batteries) but never the episode's future.
+struct GreedyOptions {
+  TieBreak tie_break = TieBreak::kEe;
+  bool coverage_shaping = false;
+};
+
 class GreedyPolicy : public Policy {
  public:
+  GreedyPolicy() = default;
+  explicit GreedyPolicy(GreedyOptions options) : options_(options) {}
+  void begin_episode(std::uint64_t episode_seed) override;
   int select_action(const State& state) override;
-  std::string name() const override { return "greedy"; }
-  // Immediate reward of the last decision's chosen action (for tests and diagnostics).
+  std::string name() const override {
+    return options_.coverage_shaping ? "greedy-shaped" : "greedy";
+  }
+  // What the last decision's chosen action scored (for tests and diagnostics): its immediate
+  // (shaped, for greedy-shaped) reward, slot EE in bit/J and mean normalised AoI.
   double last_best_reward() const { return last_best_reward_; }
+  double last_best_ee_bit_per_j() const { return last_best_ee_; }
+  double last_best_mean_aoi() const { return last_best_aoi_; }
 
  private:
-  std::unique_ptr<State> scratch_;
+  GreedyOptions options_;
+  Rng rng_;
+  std::unique_ptr<UavState> scratch_;
   std::vector<std::uint8_t> mask_;
   double last_best_reward_ = 0.0;
+  double last_best_ee_ = 0.0;
+  double last_best_aoi_ = 0.0;
 };
 
 // A fixed patrol built from the graph and the start points alone (docs/model.md).
@@ -108,10 +144,12 @@ class PatrolPolicy : public Policy {
   bool planned_ = false;
 };
 
-// The names make_baseline_policy accepts, in documentation order.
+// The names make_baseline_policy accepts, weakest first: random, random-safe, stay, patrol,
+// greedy, greedy-shaped.
 const std::vector<std::string>& baseline_policy_names();
 
-// One of baseline_policy_names(); throws uavnav::ConfigError naming the allowed names.
+// One of baseline_policy_names(), configured from game.config().baseline; throws
+// uavnav::ConfigError naming the allowed names.
 std::unique_ptr<Policy> make_baseline_policy(const std::string& name, const UavGame& game);
 
 }  // namespace uavnav::env

@@ -57,8 +57,9 @@ class UavState;
 
 class UavGame final : public Game {
  public:
-  // Scenario from the run's seed: generate_graph(config, graph_seed).
-  UavGame(const Config& config, std::uint64_t graph_seed);
+  // Scenario of the run seeded with run_seed: generate_graph(config, graph_seed_of(config,
+  // run_seed)), i.e. scenario.graph_seed when it is set.
+  UavGame(const Config& config, std::uint64_t run_seed);
   // Explicit graph (tests, hand-built cases). Throws ConfigError if it is malformed
   // (asymmetric, degree > max_degree, altitudes missing...).
   UavGame(const Config& config, scenario::TrajectoryGraph graph);

@@ -18,6 +18,17 @@ struct Budget {
   int test_episodes = 100;
 };
 
+// A claim of the paper about one algorithm along the sweep axis ([[claim]] in the file):
+// "best_at": its `metric` at axis value `axis_value` beats every other axis value, paired;
+// "increasing": it improves from each axis value to the next, paired.
+struct Claim {
+  std::string kind;
+  std::string metric;
+  std::string algorithm;
+  double axis_value = 0.0;  // best_at only
+  std::string text;         // the claim in words, for the report
+};
+
 struct ExperimentSpec {
   std::string name;        // "table2", "fig3-7", ...
   std::string kind;        // "table" or "figure"
@@ -35,8 +46,11 @@ struct ExperimentSpec {
   Budget quick;
   // Published values: metric -> algorithm -> one value per axis value (tables).
   std::map<std::string, std::map<std::string, std::vector<double>>> paper_values;
-  // Published gaps: metric -> "baseline@axis" -> percent (dqn-replay over the baseline).
+  // Published gaps: metric -> "baseline@axis" -> percent (dqn-replay over the baseline;
+  // positive = dqn-replay better, for AoI lower). Every name must be in algorithms and
+  // every axis value in values.
   std::map<std::string, std::map<std::string, double>> paper_gaps;
+  std::vector<Claim> claims;
   std::string source_path;
 };
 
@@ -45,12 +59,15 @@ ExperimentSpec load_experiment(const std::string& path);
 // Every *.toml under `dir`, sorted by name.
 std::vector<ExperimentSpec> load_experiments(const std::string& dir);
 
+// dqn-replay and dqn train; every other algorithm is a policy without learning.
+bool is_learning_algorithm(const std::string& algorithm);
+
 struct JobSpec {
   std::string key;          // stable id: hash of everything that determines the result
   std::string algorithm;    // "dqn-replay", "dqn", "greedy", "random", ...
   Config config;            // full config of this point (axis value applied)
   int seed_index = 0;
-  std::uint64_t seed = 0;   // run seed: graph, training and test episodes derive from it
+  std::uint64_t seed = 0;   // run seed (base seed + seed index): graph, training, test episodes
   int train_episodes = 0;
   int test_episodes = 0;
   bool record_trajectory = false;  // keep test episode 0's UAV paths (for the maps)
@@ -63,8 +80,10 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
                                      const std::vector<std::string>& extra_overrides);
 
 // The jobs of the given experiments, deduplicated by key, in a canonical order.
-// base_seed is the user's seed; seed s of every point is derive_seed(base_seed, stream, s),
-// so all algorithms at a point share graphs and test episodes (a paired comparison).
+// base_seed is the user's seed; seed s of every point is base_seed + s (the seed that
+// `uavnav train --seed` takes), so all algorithms at a point share graphs and test episodes
+// (a paired comparison). A job of a policy without learning ignores the [agent] section, so
+// its key does not either (one greedy job serves every gamma of Table II).
 std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides);

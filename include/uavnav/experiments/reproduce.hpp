@@ -26,7 +26,9 @@ struct ReproduceOptions {
   std::vector<std::string> experiment_files;    // explicit files (sweep --config)
   std::string experiments_dir;                  // default: <source>/configs/experiments
   std::string out_dir;
-  std::uint64_t seed = 1;
+  // Base seed: the seeds of a point are seed, seed + 1, ... Seeds 1-6 tuned the agents'
+  // defaults (docs/agents.md), so the reproduction starts above them.
+  std::uint64_t seed = 1001;
   int seeds = 0;  // 0: the experiment's budget
   int jobs = 0;   // threads; 0: all cores
   bool quick = false;

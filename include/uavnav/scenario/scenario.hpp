@@ -1,6 +1,6 @@
 // Scenario generation: the trajectory graph (fixed per training run, drawn from a graph seed)
 // and the per-episode layout (IoT devices and UAV start points, drawn from an episode seed).
-// See docs/model.md and shared/design/model-notes.md ("Geometry and scenario").
+// See docs/model.md ("Modelling decisions", "Scenario generator and environment").
 #pragma once
 
 #include <cstdint>
@@ -51,6 +51,13 @@ struct TrajectoryGraph {
 // given at least num_uavs links. Retries with new draws a bounded number of times; throws
 // uavnav::ConfigError naming the keys when no such graph can be found.
 TrajectoryGraph generate_graph(const Config& config, std::uint64_t graph_seed);
+
+// The graph seed of a run seeded with `run_seed`: scenario.graph_seed when it is >= 0 (so a
+// graph can be replayed on other test episodes), else run_seed itself.
+constexpr std::uint64_t graph_seed_of(const Config& config, std::uint64_t run_seed) {
+  return config.scenario.graph_seed >= 0 ? static_cast<std::uint64_t>(config.scenario.graph_seed)
+                                         : run_seed;
+}
 
 // Checks the invariants above (BS at the centre, separation, link lengths, degree,
 // symmetry, sorting, connectivity, b's degree >= num_uavs); returns "" or a description of

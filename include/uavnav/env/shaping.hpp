@@ -1,0 +1,18 @@
+// Coverage shaping (docs/agents.md, "Reward shaping"): the end-of-episode penalty of (16),
+// alpha_1 c per point never visited, credited when it is earned. The agents train on it
+// (agent.reward_shaping = "coverage") and greedy-shaped decides on it; every reported
+// return and metric stays eq. (19)'s.
+#pragma once
+
+namespace uavnav::env {
+
+class UavState;
+
+// The shaped reward of the slot `state` has just played, whose eq. (19) reward was `reward`
+// and before which `uncovered_before` points were unvisited: + alpha_1 c per point covered
+// in the slot, and at the final slot the (16) penalty of eq. (19) is given back. An
+// episode's undiscounted shaped return is its return plus alpha_1 c times the points
+// uncovered at its start (a constant of the episode).
+double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before);
+
+}  // namespace uavnav::env

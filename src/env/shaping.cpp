@@ -1,0 +1,16 @@
+#include "uavnav/env/shaping.hpp"
+
+#include "uavnav/env/uav_env.hpp"
+
+namespace uavnav::env {
+
+double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before) {
+  const MdpConfig& mdp = state.game().config().mdp;
+  const double per_point = mdp.alpha1 * mdp.coverage_penalty_per_point;
+  const int uncovered_after = state.uncovered_points();
+  reward += per_point * (uncovered_before - uncovered_after);      // covered in this slot
+  if (state.is_terminal()) reward += per_point * uncovered_after;  // (16) given back
+  return reward;
+}
+
+}  // namespace uavnav::env
