@@ -36,7 +36,8 @@ void register_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run a policy over test episodes; print each metric's mean and 95% CI");
   cmd->add_option("--policy", args->policy,
-                  "greedy | random | random-safe | stay | patrol, or a model directory from "
+                  "greedy | greedy-shaped | patrol | random-safe | random | stay, or a model "
+                  "directory from "
                   "`uavnav train` (use the seed and config it was trained with)")
       ->required();
   cmd->add_option("--points", args->points, "|P|: overrides scenario.num_points")

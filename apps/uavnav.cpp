@@ -15,7 +15,7 @@ int run(int argc, char** argv) {
       "uavnav: UAV base stations relaying IoT data to an edge server; simulator and deep RL "
       "(Abedin et al., data freshness and energy-efficient UAV navigation)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "uavnav 0.1.0");
+  app.set_version_flag("--version", "uavnav 0.2.0");
   uavnav::cli::register_config_command(app);
   uavnav::cli::register_link_commands(app);
   uavnav::cli::register_scenario_command(app);

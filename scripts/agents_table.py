@@ -1,21 +1,39 @@
 #!/usr/bin/env python3
-"""The learning agents against the baselines, per training seed (README, docs/agents.md).
+"""The learning agents against the whole ladder of baselines, per seed (README, docs/agents.md).
 
 For each seed S: `uavnav train --algo dqn-replay|dqn --points P --seed S`, then
 `uavnav evaluate --model DIR --episodes N --seed S` and
-`uavnav simulate --policy greedy|random --points P --episodes N --seed S` (the same test
-episodes on the same graph). Prints a Markdown table of mean +- 95% CI over the N test
-episodes, and the training wall times; writes everything to OUT/agents.json.
-Extra `--set key=value` arguments go to every command.
+`uavnav simulate --policy B --points P --episodes N --seed S` for every baseline B (the same
+test episodes on the same graph). Prints a Markdown table of mean +- 95% CI over the N test
+episodes, then the paired gap over seeds (mean and 95% t-interval of the per-seed
+differences) of each agent against each baseline, and the training wall times; writes
+everything to OUT/agents.json. Extra `--set key=value` arguments go to every command.
+The default seeds 1001-1010 were not used to tune anything (docs/agents.md, "Seeds").
 """
 import argparse
 import json
+import math
 import pathlib
 import subprocess
 import sys
 
 METRICS = [("cumulative_reward", "cumulative reward", 2), ("mean_aoi", "mean AoI", 3),
            ("mean_ee_normalised", "mean EE (norm.)", 3)]
+AGENTS = ("dqn-replay", "dqn")
+BASELINES = ("greedy", "greedy-shaped", "patrol", "random-safe", "random")
+# Two-sided 95% Student t quantiles, dof 1..30.
+T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
+       2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+       2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
+
+
+def paired(diffs):
+    n = len(diffs)
+    mean = sum(diffs) / n
+    if n < 2:
+        return mean, float("nan")
+    sd = math.sqrt(sum((d - mean) ** 2 for d in diffs) / (n - 1))
+    return mean, T95[min(n - 1, 30) - 1] * sd / math.sqrt(n)
 
 
 def run_json(cmd):
@@ -27,7 +45,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--uavnav", default="build/uavnav")
     ap.add_argument("--points", type=int, default=14)
-    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--seeds", type=int, nargs="+", default=list(range(1001, 1011)))
     ap.add_argument("--episodes", type=int, default=100, help="test episodes")
     ap.add_argument("--out", default="results/agents")
     ap.add_argument("--set", action="append", default=[], dest="sets")
@@ -38,7 +56,7 @@ def main():
     common = ["--points", str(args.points)] + sets
     rows, timing = [], {}
     for seed in args.seeds:
-        for algo in ("dqn-replay", "dqn"):
+        for algo in AGENTS:
             model = out / f"{algo}-{seed}"
             subprocess.run([args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
                             str(model), "--quiet"] + common, check=True,
@@ -47,7 +65,7 @@ def main():
             r = run_json([args.uavnav, "evaluate", "--model", str(model), "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"])
             rows.append((seed, algo, r["metrics"]))
-        for policy in ("greedy", "random"):
+        for policy in BASELINES:
             r = run_json([args.uavnav, "simulate", "--policy", policy, "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"] + common)
             rows.append((seed, policy, r["metrics"]))
@@ -60,6 +78,21 @@ def main():
     for seed, policy, m in rows:
         cells = [f"{m[k]['mean']:.{d}f} ± {m[k]['ci95']:.{d}f}" for k, _, d in METRICS]
         print(f"| {seed} | {policy} | " + " | ".join(cells) + " |")
+    by = {(seed, policy): m for seed, policy, m in rows}
+    print("\nPaired over the seeds: agent minus baseline (for AoI: baseline minus agent), "
+          "mean ± 95% CI; positive = the agent is better.\n")
+    print("| agent | baseline | " + " | ".join(label for _, label, _ in METRICS) + " |")
+    print("|---|---|" + "---|" * len(METRICS))
+    for agent in AGENTS:
+        for base in BASELINES:
+            cells = []
+            for k, _, d in METRICS:
+                sign = -1.0 if k == "mean_aoi" else 1.0
+                diffs = [sign * (by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"])
+                         for s in args.seeds]
+                mean, ci = paired(diffs)
+                cells.append(f"{mean:+.{d}f} ± {ci:.{d}f}")
+            print(f"| {agent} | {base} | " + " | ".join(cells) + " |")
     walls = [v for k, v in timing.items() if k.startswith("dqn-replay")]
     print(f"\ndqn-replay training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
     return 0

@@ -83,7 +83,9 @@ std::string magnitude_note(const PairedGap& ours, double paper_gap_percent) {
   if (ours.kind == GapKind::kAbsolute) return "not comparable (absolute)";
   if (ours.gap.n == 0) return "n/a";
   if (std::abs(ours.gap.mean - paper_gap_percent) <= ours.gap.ci95_half_width) {
-    return "near the paper's";
+    // A CI that covers 0 as well says nothing about the size.
+    return std::abs(ours.gap.mean) <= ours.gap.ci95_half_width ? "unresolved (CI covers 0 too)"
+                                                               : "near the paper's";
   }
   return ours.gap.mean > paper_gap_percent ? "larger than the paper's" : "smaller than the paper's";
 }

@@ -102,6 +102,9 @@ TEST(MagnitudeNote, NearWhenThePaperLiesInOurCi) {
   EXPECT_EQ(magnitude_note(g, 0.72), "larger than the paper's");
   EXPECT_EQ(magnitude_note(g, 9.26), "smaller than the paper's");
   EXPECT_EQ(gap_text(g), "+4% ± 1.5%");
+  g.gap = {0.5, 1.5, 5};  // covers 0 and the paper's 0.72
+  EXPECT_EQ(magnitude_note(g, 0.72), "unresolved (CI covers 0 too)");
+  g.gap = {4.0, 1.5, 5};
   g.kind = GapKind::kAbsolute;
   EXPECT_EQ(gap_text(g), "+4 ± 1.5");
 }

@@ -50,8 +50,9 @@ Outcome judge(const MeanCi& gap, int claim_sign = +1);
 Outcome judge_all(const std::vector<Outcome>& parts);
 
 // Whether our gap's magnitude is near the paper's (percent, same sign convention): "near the
-// paper's" when the paper's value lies in our 95% CI, else "larger than the paper's" or
-// "smaller than the paper's" (by mean); "not comparable (absolute)" for absolute gaps.
+// paper's" when the paper's value lies in our 95% CI and 0 does not, "unresolved (CI covers 0
+// too)" when both do, else "larger than the paper's" or "smaller than the paper's" (by mean);
+// "not comparable (absolute)" for absolute gaps.
 std::string magnitude_note(const PairedGap& ours, double paper_gap_percent);
 
 // "+1.23% ± 0.45%" or "+0.123 ± 0.045" (absolute), "n/a" without pairs.
