@@ -41,7 +41,9 @@ target_include_directories(uavnav_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                                       PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(uavnav_lib PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
                                         Eigen3::Eigen Threads::Threads)
-target_compile_definitions(uavnav_lib PUBLIC EIGEN_MPL2_ONLY UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The version is typed once, in project() above.
+target_compile_definitions(uavnav_lib PUBLIC EIGEN_MPL2_ONLY UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             UAVNAV_VERSION="${PROJECT_VERSION}")
 if(MPI_CXX_FOUND)
   target_link_libraries(uavnav_lib PUBLIC MPI::MPI_CXX)
   target_compile_definitions(uavnav_lib PUBLIC UAVNAV_HAVE_MPI=1)

@@ -18,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
 
 static_assert(TOML_EXCEPTIONS, "config_io.cpp expects toml++ to report errors by exception");
@@ -569,6 +570,7 @@ std::string location(std::string_view source, const toml::source_region& region)
 }
 
 toml::table parse_toml(std::string_view text, std::string_view source) {
+  check_toml_nesting(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
@@ -605,35 +607,14 @@ void merge_toml(Config& config, std::string_view text, std::string_view source) 
   }
 }
 
-// Reads a config file; capped, so that --config /dev/zero fails instead of filling memory.
+// Reads a config file; capped, and only a regular file, so that --config /dev/zero or a FIFO
+// fails at once instead of filling memory or blocking.
 std::string read_config_file(const std::string& path) {
-  constexpr std::size_t kMaxBytes = 1 << 20;
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    throw ConfigError("cannot read config file '" + printable(path, 200) +
-                      "': " + std::strerror(errno));
+  try {
+    return read_file(path, std::size_t{1} << 20);
+  } catch (const InputError& e) {
+    throw ConfigError(std::string("config file: ") + printable(e.what(), 300));
   }
-  std::string text;
-  char buf[65536];
-  bool failed = false;
-  while (text.size() <= kMaxBytes) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, file);
-    text.append(buf, n);
-    if (n < sizeof buf) {
-      failed = std::ferror(file) != 0;
-      break;
-    }
-  }
-  std::fclose(file);
-  if (failed) {
-    throw ConfigError("cannot read config file '" + printable(path, 200) +
-                      "' (is it a directory?)");
-  }
-  if (text.size() > kMaxBytes) {
-    throw ConfigError("config file '" + printable(path, 200) +
-                      "' is larger than 1 MiB; not a configuration");
-  }
-  return text;
 }
 
 std::string_view trim(std::string_view s) {
@@ -797,6 +778,7 @@ void apply_override(Config& config, std::string_view assignment) {
   bool parsed = false;
   try {
     const std::string line = "v = " + std::string(text);
+    check_toml_nesting(line, "--set " + std::string(key));
     const toml::table t = toml::parse(std::string_view(line), std::string_view("--set"));
     // One value only: "1\n[agent]\n..." must not smuggle in more.
     if (t.size() == 1 && t.contains("v")) {
@@ -882,6 +864,68 @@ Config config_from_json(const nlohmann::json& json) {
   }
   validate_config(config);
   return config;
+}
+
+void check_toml_nesting(std::string_view text, std::string_view source, int max_depth) {
+  int depth = 0;      // open [ and { outside strings
+  int key_parts = 1;  // parts of the dotted key or header being read
+  int line = 1;
+  bool in_key = true;      // reading a key: line start, a header, after '{' or ','
+  bool line_start = true;  // only whitespace and '[' so far on this line
+  const auto refuse = [&](const std::string& what) {
+    throw ConfigError(std::string(printable(source, 200)) + ":" + std::to_string(line) + ": " +
+                      what + " (at most " + std::to_string(max_depth) + " allowed)");
+  };
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      key_parts = 1;
+      in_key = depth == 0 || in_key;
+      line_start = true;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    const bool header = c == '[' && line_start;  // [table] or [[array of tables]]
+    line_start = line_start && c == '[';
+    if (c == '#') {  // comment to the end of the line
+      while (i + 1 < n && text[i + 1] != '\n') ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') {  // basic, literal and multi-line strings
+      const bool triple = i + 2 < n && text[i + 1] == c && text[i + 2] == c;
+      const std::size_t quote = triple ? 3 : 1;
+      i += quote;
+      for (; i < n; ++i) {
+        if (text[i] == '\n') ++line;
+        if (c == '"' && text[i] == '\\') {
+          ++i;
+          continue;
+        }
+        if (text[i] == c && (!triple || (i + 2 < n && text[i + 1] == c && text[i + 2] == c))) {
+          i += quote - 1;
+          break;
+        }
+      }
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (++depth > max_depth) refuse("arrays, inline tables or headers nested too deeply");
+      in_key = c == '{' || header;
+      key_parts = 1;
+    } else if (c == ']' || c == '}') {
+      depth = depth > 0 ? depth - 1 : 0;
+    } else if (c == ',') {
+      key_parts = 1;
+      in_key = true;
+    } else if (c == '=') {
+      in_key = false;
+      key_parts = 1;
+    } else if (c == '.' && in_key) {
+      if (++key_parts > max_depth) refuse("a dotted key or table header with too many parts");
+    }
+  }
 }
 
 bool operator==(const Config& a, const Config& b) {

@@ -3,15 +3,18 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <set>
 
+#include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/baselines.hpp"
+#include "uavnav/env/metrics.hpp"
 
 namespace uavnav::experiments {
 namespace {
@@ -89,7 +92,12 @@ Budget read_budget(const toml::table& t, const std::string& path, const Budget& 
 
 std::string value_to_override_text(const toml::node& node, const std::string& path,
                                    const std::string& key) {
-  if (node.is_string()) return "\"" + std::string(*node.value<std::string>()) + "\"";
+  if (node.is_string()) {
+    std::string quoted = "\"";  // built in steps: GCC 12 warns (-Wrestrict) on "x" + s + "x"
+    quoted += *node.value<std::string>();
+    quoted += '"';
+    return quoted;
+  }
   if (node.is_boolean()) return *node.value<bool>() ? "true" : "false";
   return format_axis_value(as_number(node, path, key));
 }
@@ -163,18 +171,61 @@ std::string format_axis_value(double value) {
   return std::string(buffer, result.ptr);
 }
 
+namespace {
+
+// Names taken from the file become file names under the output directory: one path
+// component of letters, digits, '.', '_' and '-', not "." or "..".
+void check_file_name(const std::string& path, const std::string& key, const std::string& name) {
+  const bool ok =
+      !name.empty() && name.size() <= 100 && name != "." && name != ".." &&
+      std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '_' || c == '-';
+      });
+  if (!ok) {
+    fail(path, key + " = \"" + name.substr(0, 100) +
+                   "\" must be a plain file name (letters, digits, '.', '_', '-'; no '/' or '..')");
+  }
+}
+
+// Every key of a table must be one of `allowed`.
+void check_keys(const toml::table& t, const std::string& path, const std::string& where,
+                const std::vector<std::string>& allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      fail(path, "unknown key '" + key + "' in " + where + "; allowed: " + join(allowed));
+    }
+  }
+}
+
+}  // namespace
+
 ExperimentSpec load_experiment(const std::string& path) {
   toml::table root;
+  std::string text;
   try {
-    root = toml::parse_file(path);
+    text = read_file(path, std::size_t{1} << 20);
+  } catch (const InputError& e) {
+    fail(path, e.what());
+  }
+  check_toml_nesting(text, path);
+  try {
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     fail(path, std::string(e.description()) + " at line " + std::to_string(e.source().begin.line));
   }
+  check_keys(root, path, "the file",
+             {"experiment", "overrides", "paper", "paper_gaps", "quick", "claim"});
   const auto* exp = root["experiment"].as_table();
   if (exp == nullptr) fail(path, "missing table [experiment]");
+  check_keys(*exp, path, "[experiment]",
+             {"name", "kind", "title", "axis", "axis_label", "values", "algorithms", "seeds",
+              "train_episodes", "test_episodes", "metrics", "figures", "metric_labels",
+              "normalise_by_last"});
   ExperimentSpec spec;
   spec.source_path = path;
   spec.name = get_string(*exp, "name", path, "", true);
+  check_file_name(path, "name", spec.name);
   spec.kind = get_string(*exp, "kind", path, "figure", false);
   if (spec.kind != "table" && spec.kind != "figure") {
     fail(path, "kind = '" + spec.kind + "' must be 'table' or 'figure'");
@@ -193,7 +244,16 @@ ExperimentSpec load_experiment(const std::string& path) {
     }
   }
   spec.metrics = get_strings(*exp, "metrics", path, true);
+  if (spec.metrics.empty()) fail(path, "metrics must not be empty");
+  std::vector<std::string> metric_names;
+  for (const auto& info : env::metric_infos()) metric_names.emplace_back(info.name);
+  for (const auto& m : spec.metrics) {
+    if (std::find(metric_names.begin(), metric_names.end(), m) == metric_names.end()) {
+      fail(path, "metric '" + m + "' is not one of " + join(metric_names));
+    }
+  }
   spec.figures = get_strings(*exp, "figures", path, false);
+  for (const auto& f : spec.figures) check_file_name(path, "figures", f);
   spec.metric_labels = get_strings(*exp, "metric_labels", path, false);
   if (spec.kind == "figure" && spec.figures.size() != spec.metrics.size()) {
     fail(path, "a figure experiment needs one name in 'figures' per metric");
@@ -203,10 +263,20 @@ ExperimentSpec load_experiment(const std::string& path) {
   }
   spec.normalise_by_last = (*exp)["normalise_by_last"].value_or(false);
   spec.budget = read_budget(*exp, path, Budget{});
+  if (root.contains("quick") && root["quick"].as_table() == nullptr) {
+    fail(path, "'quick' must be a table ([quick])");
+  }
   if (const auto* q = root["quick"].as_table()) {
+    check_keys(*q, path, "[quick]", {"seeds", "train_episodes", "test_episodes"});
     spec.quick = read_budget(*q, path, Budget{2, 40, 10});
+    spec.has_quick = true;
   } else {
     spec.quick = Budget{2, 40, 10};
+  }
+  for (const char* table : {"overrides", "paper", "paper_gaps"}) {
+    if (root.contains(table) && root[table].as_table() == nullptr) {
+      fail(path, std::string("'") + table + "' must be a table ([" + table + "])");
+    }
   }
   if (const auto* ov = root["overrides"].as_table()) {
     for (const auto& [k, v] : *ov) {
@@ -242,6 +312,9 @@ ExperimentSpec load_experiment(const std::string& path) {
     }
   }
   if (const auto* gaps = root["paper_gaps"].as_table()) {
+    if (!has(spec.algorithms, "dqn-replay")) {
+      fail(path, "[paper_gaps] are gaps of dqn-replay, which is not in algorithms");
+    }
     for (const auto& [metric, entries] : *gaps) {
       const std::string m(metric.str());
       const auto* t = entries.as_table();
@@ -273,6 +346,7 @@ ExperimentSpec load_experiment(const std::string& path) {
     for (const auto& el : *arr) {
       const auto* t = el.as_table();
       if (t == nullptr) fail(path, "'claim' must be an array of tables ([[claim]])");
+      check_keys(*t, path, "[[claim]]", {"kind", "metric", "algorithm", "axis_value", "text"});
       spec.claims.push_back(read_claim(*t, spec, path));
     }
   }
@@ -335,8 +409,8 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity =
             (is_learning_algorithm(algorithm) ? config_text : baseline_config_text) +
-            "\nalgorithm=" + algorithm + "\nseed=" + std::to_string(job.seed) +
-            "\ntrain=" + std::to_string(job.train_episodes) +
+            "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +
+            "\nseed=" + std::to_string(job.seed) + "\ntrain=" + std::to_string(job.train_episodes) +
             "\ntest=" + std::to_string(job.test_episodes) +
             "\ntrajectory=" + (job.record_trajectory ? "1" : "0");
         job.key = algorithm + "-" + hex16(fnv1a64(identity));

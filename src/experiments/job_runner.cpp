@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +15,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/metrics.hpp"
 
 #ifdef UAVNAV_HAVE_MPI
 #include <mpi.h>
@@ -25,18 +28,58 @@ std::string result_path(const RunnerOptions& options, const JobSpec& job) {
   return (std::filesystem::path(options.results_dir) / (job.key + ".json")).string();
 }
 
-// A finished job's file: valid JSON with the job's key. Anything else is rerun.
-bool load_finished(const std::string& path, const JobSpec& job, nlohmann::json* out) {
+// The checksum of a job file: FNV-1a 64 of the result's canonical dump without the field.
+std::string result_checksum(nlohmann::json result) {
+  result.erase("checksum");
+  const std::string text = result.dump();
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+// Why a job file cannot be reused, or "" when it can: valid JSON of at most 64 MiB with the
+// job's key, a matching checksum and every metric a finite number.
+std::string job_file_problem(const std::string& path, const JobSpec& job, nlohmann::json* out) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_file(path, std::size_t{64} << 20));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (!j.is_object()) return "not a JSON object";
+  if (j.value("key", std::string()) != job.key) return "written for another job";
+  if (!j.contains("checksum") || !j["checksum"].is_string() ||
+      j["checksum"].get<std::string>() != result_checksum(j)) {
+    return "checksum mismatch (edited or damaged)";
+  }
+  if (!j.contains("metrics") || !j["metrics"].is_object()) return "no metrics";
+  for (const auto& info : env::metric_infos()) {
+    const auto it = j["metrics"].find(info.name);
+    if (it == j["metrics"].end() || !it->is_number() || !std::isfinite(it->get<double>())) {
+      return std::string("metric '") + info.name + "' missing or not a finite number";
+    }
+  }
+  *out = std::move(j);
+  return "";
+}
+
+// A finished job's file, or false (with a warning naming the file when one exists but cannot
+// be reused: the job is then run again).
+bool load_finished(const std::string& path, const JobSpec& job, nlohmann::json* out, bool warn) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return false;
-  try {
-    auto j = nlohmann::json::parse(read_file(path));
-    if (!j.is_object() || j.value("key", std::string()) != job.key) return false;
-    *out = std::move(j);
-    return true;
-  } catch (const std::exception&) {
-    return false;
+  const std::string problem = job_file_problem(path, job, out);
+  if (problem.empty()) return true;
+  if (warn) {
+    std::fprintf(stderr, "uavnav: warning: job file '%s' cannot be reused (%s); running it again\n",
+                 path.c_str(), problem.c_str());
   }
+  return false;
 }
 
 std::string format_duration(double seconds) {
@@ -54,8 +97,12 @@ std::string format_duration(double seconds) {
 class Progress {
  public:
   Progress(int total, int already_done, const RunnerOptions& options, const MpiContext& mpi)
-      : total_(total), done_(already_done), start_done_(already_done), options_(options),
-        mpi_(mpi), start_(std::chrono::steady_clock::now()) {}
+      : total_(total),
+        done_(already_done),
+        start_done_(already_done),
+        options_(options),
+        mpi_(mpi),
+        start_(std::chrono::steady_clock::now()) {}
 
   void job_finished(const JobSpec& job, double job_seconds, bool ok) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -128,8 +175,7 @@ const MpiContext& mpi_context() {
 #ifdef UAVNAV_HAVE_MPI
     // Only under a launcher: a plain run must not pay MPI's start-up or print its warnings.
     const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
-                          std::getenv("PMI_SIZE") != nullptr ||
-                          std::getenv("PMIX_RANK") != nullptr;
+                          std::getenv("PMI_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr;
     if (launched) {
       int provided = 0;
       MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
@@ -160,7 +206,8 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
   std::vector<char> finished(n, 0);
   int already = 0;
   for (int i = 0; i < n; ++i) {
-    if (load_finished(result_path(options, jobs[i]), jobs[i], &results[i])) {
+    if (load_finished(result_path(options, jobs[i]), jobs[i], &results[i],
+                      i % mpi.size == mpi.rank)) {
       finished[i] = 1;
       ++already;
     }
@@ -172,8 +219,8 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
     mine.push_back(i);
     if (!finished[i]) todo.push_back(i);
   }
-  Progress progress(static_cast<int>(mine.size()),
-                    static_cast<int>(mine.size() - todo.size()), options, mpi);
+  Progress progress(static_cast<int>(mine.size()), static_cast<int>(mine.size() - todo.size()),
+                    options, mpi);
   std::atomic<int> next{0};
   std::mutex failure_mutex;
   std::vector<std::string> failures;
@@ -185,6 +232,7 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
       try {
         nlohmann::json result = job_fn(job);
         result["key"] = job.key;
+        result["checksum"] = result_checksum(result);
         write_file_atomic(result_path(options, job), result.dump(1) + "\n");
         results[todo[k]] = std::move(result);
       } catch (const std::exception& e) {
@@ -203,17 +251,21 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
   for (auto& th : pool) th.join();
 
   int failed_total = static_cast<int>(failures.size());
+  int ran_total = static_cast<int>(todo.size());
 #ifdef UAVNAV_HAVE_MPI
   if (mpi.active) {
     int local = failed_total;
     MPI_Allreduce(&local, &failed_total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    local = ran_total;  // the final line counts every rank's jobs
+    MPI_Allreduce(&local, &ran_total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
     if (failed_total == 0) gather_on_root(results, mine, mpi);
   }
 #endif
   if (report != nullptr) {
     report->total = n;
     report->skipped = already;
-    report->ran = static_cast<int>(todo.size());
+    report->ran = ran_total;
+    report->threads = threads;
     report->failed = failed_total;
     report->failures = failures;
   }

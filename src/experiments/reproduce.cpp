@@ -13,6 +13,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/process.hpp"
 #include "uavnav/experiments/verdict.hpp"
 
 namespace uavnav::experiments {
@@ -331,6 +332,38 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     }
   }
   if (specs.empty()) throw ConfigError("no experiment selected");
+  // Refuse a plan too large to hold before building it (each job is a full config).
+  constexpr std::size_t kMaxJobs = 100000;
+  std::size_t planned = 0;
+  for (const auto& s : specs) {
+    const Budget& budget = options.quick ? s.quick : s.budget;
+    const std::size_t seeds = options.seeds > 0 ? static_cast<std::size_t>(options.seeds)
+                                                : static_cast<std::size_t>(budget.seeds);
+    planned += s.values.size() * s.algorithms.size() * seeds;
+  }
+  if (planned > kMaxJobs) {
+    throw ConfigError("--seeds " + std::to_string(options.seeds) + ": the run would plan " +
+                      std::to_string(planned) + " jobs, more than the " + std::to_string(kMaxJobs) +
+                      " allowed; use fewer seeds or experiments");
+  }
+  if (options.quick) {
+    for (const auto& s : specs) {
+      if (s.has_quick) continue;
+      std::fprintf(stderr,
+                   "uavnav reproduce: %s has no [quick] section; quick budget: %d seeds, %d "
+                   "training and %d test episodes\n",
+                   s.name.c_str(), s.quick.seeds, s.quick.train_episodes, s.quick.test_episodes);
+    }
+  }
+  const MpiContext& mpi = mpi_context();
+  // One writer per output directory; checked before the first job, so that a bad --out
+  // fails at once. Under MPI rank 0 holds it for the whole run.
+  std::unique_ptr<DirectoryLock> lock;
+  if (mpi.rank == 0) {
+    lock = std::make_unique<DirectoryLock>(options.out_dir);
+    remove_stale_temp_files(options.out_dir);
+    remove_stale_temp_files((fs::path(options.out_dir) / "jobs").string());
+  }
 
   std::vector<std::vector<JobSpec>> per_experiment;
   for (const auto& s : specs) {
@@ -345,10 +378,12 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
       options.jobs > 0 ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   runner.results_dir = (fs::path(options.out_dir) / "jobs").string();
   runner.progress_bar = options.progress_bar;
-  const MpiContext& mpi = mpi_context();
   if (mpi.rank == 0) {
-    std::fprintf(stderr, "uavnav reproduce: %zu experiment(s), %zu jobs, %d thread(s)%s%s\n",
-                 specs.size(), jobs.size(), runner.threads,
+    // No more threads than jobs run (the runner starts at most that many).
+    const int threads = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(runner.threads), jobs.size()));
+    std::fprintf(stderr, "uavnav reproduce: %zu experiment(s), %zu jobs, up to %d thread(s)%s%s\n",
+                 specs.size(), jobs.size(), threads,
                  mpi.active ? (", " + std::to_string(mpi.size) + " MPI ranks").c_str() : "",
                  options.quick ? ", quick budget" : "");
   }
@@ -441,8 +476,15 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   }
   write_file_atomic((out / "report.md").string(), md.str());
 
-  // Figures: drawn from the CSVs by a small matplotlib script, when it can run here.
-  std::string figures_note;
+  // Figures: drawn from the CSVs by a small matplotlib script, when it can run here. The
+  // script runs without a shell, so any --out path is passed as it is.
+  std::vector<std::string> expected_figures = {"training_curves"};
+  for (const auto& f : figure_index) expected_figures.push_back(f["name"].get<std::string>());
+  for (const auto& job : per_experiment[curve_experiment]) {
+    if (job.record_trajectory) expected_figures.push_back("trajectory_" + job.algorithm);
+  }
+  std::string figures_line = (out / "figures").string();
+  int status = 0;
   if (options.plot) {
 #ifdef UAVNAV_SOURCE_DIR
     const std::string script =
@@ -454,30 +496,43 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     // scripts/bootstrap.sh provides with python3-matplotlib.
     std::string python;
     for (const std::string& candidate : {options.python, std::string("/usr/bin/python3")}) {
-      const std::string probe = candidate + " -c 'import matplotlib' >/dev/null 2>&1";
-      if (std::system(probe.c_str()) == 0) {
+      if (run_process({candidate, "-c", "import matplotlib"}, /*quiet=*/true) == 0) {
         python = candidate;
         break;
       }
     }
     if (!python.empty()) {
-      const std::string cmd = python + " '" + script + "' '" + options.out_dir + "'";
-      if (std::system(cmd.c_str()) != 0) {
-        figures_note = "the plotting script failed; rerun: " + cmd;
+      const int plotted = run_process({python, script, options.out_dir});
+      std::vector<std::string> missing;
+      for (const auto& name : expected_figures) {
+        std::error_code ec;
+        if (!fs::exists(out / "figures" / (name + ".png"), ec)) missing.push_back(name);
+      }
+      if (plotted != 0 || !missing.empty()) {
+        std::string names;
+        for (const auto& m : missing) names += (names.empty() ? "" : ", ") + m;
+        std::fprintf(stderr,
+                     "uavnav reproduce: the plotting script failed (status %d); rerun: %s %s %s\n",
+                     plotted, python.c_str(), script.c_str(), options.out_dir.c_str());
+        figures_line = "FAILED (missing: " + (names.empty() ? std::string("none") : names) + ")";
+        status = kPlotFailedStatus;
       }
     } else {
-      figures_note =
-          "python3 with matplotlib was not found, so no figures were drawn. Install "
-          "it (scripts/bootstrap.sh, or apt-get install python3-matplotlib), then run: " +
-          options.python + " " + script + " " + options.out_dir;
+      std::fprintf(stderr,
+                   "uavnav reproduce: python3 with matplotlib was not found, so no figures were "
+                   "drawn. Install it (scripts/bootstrap.sh, or apt-get install "
+                   "python3-matplotlib), then run: %s %s %s\n",
+                   options.python.c_str(), script.c_str(), options.out_dir.c_str());
+      figures_line = "not drawn (no python3 with matplotlib)";
     }
+  } else {
+    figures_line = "not drawn (--no-plot)";
   }
-  if (!figures_note.empty()) std::fprintf(stderr, "uavnav reproduce: %s\n", figures_note.c_str());
   std::fprintf(stderr,
                "uavnav reproduce: %d jobs (%d already finished, %d run). Report: %s; figures: %s\n",
                report.total, report.skipped, report.ran, (out / "report.md").string().c_str(),
-               (out / "figures").string().c_str());
-  return 0;
+               figures_line.c_str());
+  return status;
 }
 
 }  // namespace uavnav::experiments

@@ -232,11 +232,8 @@ TrainResult train(const TrainOptions& o) {
   rl::validate_agent_config(config.agent);
 
   const fs::path dir(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw InputError("--out '" + o.out_dir + "': cannot create the directory: " + ec.message());
-  }
+  const DirectoryLock lock(o.out_dir);  // one writer per model directory
+  remove_stale_temp_files(o.out_dir);
   const env::UavGame game(config, o.seed);
   const AgentGame agent_game(game, agent_view(config.agent));
   rl::DqnAgent agent(algo, config.agent, agent_game.observation_size(), game.num_distinct_actions(),
@@ -264,6 +261,12 @@ TrainResult train(const TrainOptions& o) {
                         "' was made with another configuration (see its config.toml)");
     }
     start = static_cast<int>(info.next_episode);
+    if (start > episodes) {
+      throw ConfigError("--resume: the checkpoint in '" + o.out_dir + "' has already trained " +
+                        std::to_string(start) + " episodes; --episodes " +
+                        std::to_string(episodes) + " is fewer, so there is nothing to train " +
+                        "(pass --episodes >= " + std::to_string(start) + ")");
+    }
     rows = split_lines(info.extra);
     if (static_cast<int>(rows.size()) != start) {
       throw InputError("checkpoint '" + checkpoint + "': training log does not match its episode");
@@ -307,6 +310,10 @@ TrainResult train(const TrainOptions& o) {
   save_progress(e);
   result.episodes_done = e;
   result.finished = e >= episodes;
+  if (start == episodes && ran == 0) {
+    progress.note("the checkpoint already has all " + std::to_string(episodes) +
+                  " episodes: nothing to train");
+  }
   if (result.finished) {
     meta.episodes = e;
     rl::save_model((dir / kModelFile).string(), agent.online(), meta);

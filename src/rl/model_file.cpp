@@ -1,8 +1,11 @@
 #include "uavnav/rl/model_file.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
@@ -266,6 +269,15 @@ void copy_into(const std::vector<float>& src, Dst& dst) {
   std::memcpy(dst.data(), src.data(), src.size() * sizeof(float));
 }
 
+bool all_finite(const std::vector<float>& values) {
+  return std::all_of(values.begin(), values.end(), [](float x) { return std::isfinite(x); });
+}
+
+// The first `n` entries of a vector or of a column-major matrix's storage.
+std::span<const float> head(std::span<const float> all, std::int64_t n) {
+  return all.first(static_cast<std::size_t>(n));
+}
+
 }  // namespace
 
 void save_model(const std::string& path, const Mlp& net, const ModelMeta& meta) {
@@ -278,7 +290,9 @@ LoadedModel load_model(const std::string& path) {
   const ModelFileReader r = ModelFileReader::open(path);
   ModelMeta meta = read_meta(r, "model");
   Mlp net(meta.layer_sizes);
-  copy_into(r.f32("theta", net.num_params()), net.params());
+  const auto theta = r.f32("theta", net.num_params());
+  if (!all_finite(theta)) r.fail("the weights hold NaN or infinity (training diverged?)");
+  copy_into(theta, net.params());
   return {std::move(meta), std::move(net)};
 }
 
@@ -291,21 +305,30 @@ void save_checkpoint(const std::string& path, const DqnAgent& agent, const Model
   h["env_steps"] = agent.env_steps();
   h["updates"] = agent.updates();
   h["optimizer_steps"] = opt.steps;
-  h["replay"] = {{"capacity", mem.capacity()}, {"size", mem.size()}, {"next", mem.next_index()}};
+  // Only the filled slots: the ring fills 0..size-1 before it wraps, so they are a prefix.
+  h["replay"] = {{"capacity", mem.capacity()},
+                 {"size", mem.size()},
+                 {"next", mem.next_index()},
+                 {"stored", "filled"}};
   h["extra"] = extra;
+  const std::int64_t filled = mem.size();
+  const std::int64_t obs = mem.obs_size();
   ModelFileWriter w(std::move(h));
   w.add_f32("theta", as_span(agent.online().params()));
   w.add_f32("theta_target", as_span(agent.target().params()));
   w.add_f32("optimizer_m", as_span(opt.m));
   w.add_f32("optimizer_v", as_span(opt.v));
-  w.add_f32("replay_obs", as_span(mem.obs()));
-  w.add_f32("replay_next_obs", as_span(mem.next_obs()));
-  const std::vector<std::int32_t> actions(mem.actions().begin(), mem.actions().end());
+  w.add_f32("replay_obs", head(as_span(mem.obs()), obs * filled));
+  w.add_f32("replay_next_obs", head(as_span(mem.next_obs()), obs * filled));
+  const std::vector<std::int32_t> actions(mem.actions().begin(),
+                                          mem.actions().begin() + filled);
   w.add_i32("replay_actions", actions);
-  w.add_f32("replay_rewards", as_span(mem.rewards()));
-  w.add_f32("replay_next_values", as_span(mem.next_values()));
-  w.add_u8("replay_done", mem.done());
-  w.add_u8("replay_next_masks", mem.next_masks());
+  w.add_f32("replay_rewards", head(as_span(mem.rewards()), filled));
+  w.add_f32("replay_next_values", head(as_span(mem.next_values()), filled));
+  w.add_u8("replay_done", std::span<const std::uint8_t>(mem.done()).first(
+                              static_cast<std::size_t>(filled)));
+  w.add_u8("replay_next_masks", std::span<const std::uint8_t>(mem.next_masks())
+                                    .first(static_cast<std::size_t>(filled * mem.num_actions())));
   w.write(path);
 }
 
@@ -327,7 +350,14 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
     r.fail("checkpoint replay capacity differs from this run's");
   }
   const auto n = agent.online().num_params();
-  const std::int64_t cap = mem.capacity();
+  const int size = rep.value("size", -1);
+  const int next = rep.value("next", -1);
+  if (size < 0 || size > mem.capacity() || next < 0 || next >= mem.capacity()) {
+    r.fail("bad replay position");
+  }
+  // Version 0.2 stores the filled slots only; older checkpoints the whole capacity.
+  const bool filled_only = rep.value("stored", std::string()) == "filled";
+  const std::int64_t cap = filled_only ? size : mem.capacity();
   const std::int64_t obs = mem.obs_size();
   // Read everything first, so that a bad file leaves the agent untouched.
   const auto theta = r.f32("theta", n);
@@ -342,9 +372,9 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   const auto rs_values = r.f32("replay_next_values", cap);
   const auto rs_done = r.u8("replay_done", cap);
   const auto rs_masks = r.u8("replay_next_masks", cap * mem.num_actions());
-  const int size = rep.value("size", -1);
-  const int next = rep.value("next", -1);
-  if (size < 0 || size > cap || next < 0 || next >= cap) r.fail("bad replay position");
+  if (!all_finite(theta) || !all_finite(theta_target) || !all_finite(m) || !all_finite(v)) {
+    r.fail("the weights or optimiser state hold NaN or infinity (training diverged?)");
+  }
   for (const auto a : rs_actions) {
     if (a < 0 || a >= mem.num_actions()) r.fail("replay action out of range");
   }
@@ -373,8 +403,8 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   std::copy(rs_actions.begin(), rs_actions.end(), mem.actions().begin());
   copy_into(rs_rewards, mem.rewards());
   copy_into(rs_values, mem.next_values());
-  mem.done() = rs_done;
-  mem.next_masks() = rs_masks;
+  std::copy(rs_done.begin(), rs_done.end(), mem.done().begin());
+  std::copy(rs_masks.begin(), rs_masks.end(), mem.next_masks().begin());
   mem.set_position(size, next);
   agent.set_counters(env_steps, updates);
   return info;

@@ -1,6 +1,8 @@
 #include "uavnav/rl/trainer.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <utility>
 
 namespace uavnav::rl {
@@ -47,6 +49,15 @@ EpisodeStats Trainer::run_episode(int episode) {
     std::swap(mask_, next_mask_);
   }
   stats.mean_loss = stats.updates > 0 ? loss_sum / stats.updates : 0.0;
+  if (!std::isfinite(stats.mean_loss) || !agent_.online().params().allFinite()) {
+    const AgentConfig& c = agent_.config();
+    throw TrainingDiverged("training diverged in episode " + std::to_string(episode + 1) +
+                           " (non-finite loss or weights; agent.optimizer = " + c.optimizer +
+                           ", agent.loss = " + c.loss +
+                           ", agent.learning_rate = " + std::to_string(c.learning_rate) +
+                           "): no model is written; lower agent.learning_rate or use " +
+                           "agent.loss = huber with agent.optimizer = adam");
+  }
   return stats;
 }
 

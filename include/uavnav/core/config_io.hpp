@@ -50,6 +50,12 @@ nlohmann::json config_to_json(const Config& config);
 // same key, type and range rules as TOML, then validates. Throws ConfigError.
 Config config_from_json(const nlohmann::json& json);
 
+// Refuses TOML text whose nesting would make a recursive parser overflow the stack, before it
+// is parsed: more than `max_depth` levels of arrays and inline tables, or a dotted key or
+// table header with more than `max_depth` parts. Throws ConfigError naming `source` and the
+// line. Every TOML input (config files, --set, experiment files) passes through it.
+void check_toml_nesting(std::string_view text, std::string_view source, int max_depth = 32);
+
 // Field-by-field equality over the schema (doubles compared exactly).
 bool operator==(const Config& a, const Config& b);
 

@@ -44,6 +44,7 @@ struct ExperimentSpec {
   std::vector<std::string> overrides;      // "key=value", applied before the axis value
   Budget budget;
   Budget quick;
+  bool has_quick = false;  // the file has a [quick] section (else the built-in quick budget)
   // Published values: metric -> algorithm -> one value per axis value (tables).
   std::map<std::string, std::map<std::string, std::vector<double>>> paper_values;
   // Published gaps: metric -> "baseline@axis" -> percent (dqn-replay over the baseline;

@@ -25,8 +25,9 @@ struct RunnerOptions {
 struct RunnerReport {
   int total = 0;
   int skipped = 0;  // already finished before this run
-  int ran = 0;
+  int ran = 0;      // over all MPI ranks
   int failed = 0;
+  int threads = 0;  // threads this rank used (at most the jobs it had to run)
   std::vector<std::string> failures;  // "key: message"
 };
 

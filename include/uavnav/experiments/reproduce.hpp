@@ -55,8 +55,12 @@ struct SeriesPoint {
 std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
                                    const std::map<std::string, nlohmann::json>& results_by_key);
 
-// Runs everything and writes the output directory. Returns the process exit status.
-// Only MPI rank 0 writes the aggregated outputs.
+// The exit status of a run whose data outputs are complete but whose figures are not (the
+// plotting script failed, e.g. on a full disk); its final line names the missing figures.
+inline constexpr int kPlotFailedStatus = 3;
+
+// Runs everything and writes the output directory. Returns the process exit status: 0, or
+// kPlotFailedStatus. Only MPI rank 0 writes the aggregated outputs.
 int reproduce(const ReproduceOptions& options, const JobFunction& job_fn);
 
 // The default experiments directory (configs/experiments of the source tree).

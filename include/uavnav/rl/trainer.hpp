@@ -5,6 +5,8 @@
 // boundary therefore continues exactly as an uninterrupted one.
 #pragma once
 
+#include <stdexcept>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -23,11 +25,19 @@ struct EpisodeStats {
   int steps = 0;
 };
 
+// Training produced a non-finite loss or weight. The message names the episode and the keys
+// to change; callers must not write the network as a final model.
+class TrainingDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Trainer {
  public:
   Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed);
 
   // Plays training episode `episode` with epsilon_at(config, episode), learning as it goes.
+  // Throws TrainingDiverged when the episode's loss or the online weights are not finite.
   EpisodeStats run_episode(int episode);
   // The state of the episode just played (for environment-specific metrics).
   const env::State& state() const { return *state_; }
