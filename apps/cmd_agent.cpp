@@ -64,8 +64,7 @@ void register_agent_commands(CLI::App& app) {
       ->add_option("--episodes", t->episodes,
                    "training episodes (default: agent.train_episodes of the config)")
       ->check(CLI::Range(1, 100000000));
-  train->add_option("--seed", t->seed, "run seed: graph, network init, training episodes")
-      ->capture_default_str();
+  add_seed_option(train, t->seed, "run seed: graph, network init, training episodes");
   train->add_option("--out", t->out, "output directory (model, config, training.csv)")->required();
   train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
   train->add_option("--checkpoint-every", t->checkpoint_every, "episodes between checkpoints")
@@ -84,8 +83,7 @@ void register_agent_commands(CLI::App& app) {
   evaluate->add_option("--episodes", e->episodes, "test episodes")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  evaluate->add_option("--seed", e->seed, "test seed (test episodes are disjoint from training)")
-      ->capture_default_str();
+  add_seed_option(evaluate, e->seed, "test seed (test episodes are disjoint from training)");
   evaluate->add_flag("--json", e->json, "print JSON instead of a table");
   evaluate->callback([e] {
     const experiments::EvaluateReport r = experiments::evaluate(e->model, e->episodes, e->seed);

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "commands.hpp"
@@ -28,19 +29,39 @@ std::string format_value(double value) {
   throw ConfigError(option + " = " + value + ": must be " + allowed);
 }
 
-void require_finite(const std::string& option, double value) {
-  if (!std::isfinite(value)) bad_option(option, format_value(value), "a finite number");
-}
+// Upper bounds far beyond any physical case, so that every accepted input gives finite
+// results (1e308 m/s would make the power infinite).
+constexpr double kMaxDistanceM = 1e7;
+constexpr double kMaxDbm = 300.0;
 
-void require_nonneg(const std::string& option, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    bad_option(option, format_value(value), "a finite number >= 0");
+void require_finite(const std::string& option, double value, double max_abs = 1e6) {
+  if (!std::isfinite(value) || std::abs(value) > max_abs) {
+    bad_option(
+        option, format_value(value),
+        "a finite number in [-" + format_value(max_abs) + ", " + format_value(max_abs) + "]");
   }
 }
 
-void require_positive(const std::string& option, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    bad_option(option, format_value(value), "a finite number > 0");
+void require_nonneg(const std::string& option, double value, double max = kMaxDistanceM) {
+  if (!std::isfinite(value) || value < 0.0 || value > max) {
+    bad_option(option, format_value(value), "a finite number in [0, " + format_value(max) + "]");
+  }
+}
+
+void require_positive(const std::string& option, double value, double max) {
+  if (!std::isfinite(value) || value <= 0.0 || value > max) {
+    bad_option(option, format_value(value), "a finite number in (0, " + format_value(max) + "]");
+  }
+}
+
+// The results printed must be numbers: a non-finite one means the inputs were out of the
+// models' domain, which is a usage error, not a crash.
+void require_finite_results(const nlohmann::json& out) {
+  for (auto it = out.begin(); it != out.end(); ++it) {
+    if (it->is_number_float() && !std::isfinite(it->get<double>())) {
+      throw ConfigError("the inputs give a non-finite " + it.key() +
+                        "; they are outside the models' domain");
+    }
   }
 }
 
@@ -78,19 +99,19 @@ void reject_for_kind(const CLI::Option* opt, const std::string& kind) {
 void apply_common(const LinkArgs& a, double& freq_hz, double& bandwidth_hz, double& tx_dbm,
                   double& noise_dbm) {
   if (a.freq_opt->count() > 0) {
-    require_positive("--freq-ghz", a.freq_ghz);
+    require_positive("--freq-ghz", a.freq_ghz, 1e4);
     freq_hz = a.freq_ghz * 1e9;
   }
   if (a.bandwidth_opt->count() > 0) {
-    require_positive("--bandwidth-hz", a.bandwidth_hz);
+    require_positive("--bandwidth-hz", a.bandwidth_hz, 1e13);
     bandwidth_hz = a.bandwidth_hz;
   }
   if (a.tx_opt->count() > 0) {
-    require_finite("--tx-dbm", a.tx_dbm);
+    require_finite("--tx-dbm", a.tx_dbm, kMaxDbm);
     tx_dbm = a.tx_dbm;
   }
   if (a.noise_opt->count() > 0) {
-    require_finite("--noise-dbm", a.noise_dbm);
+    require_finite("--noise-dbm", a.noise_dbm, kMaxDbm);
     noise_dbm = a.noise_dbm;
   }
 }
@@ -140,11 +161,11 @@ void run_link(const LinkArgs& a) {
     apply_common(a, backhaul.carrier_freq_hz, backhaul.bandwidth_hz, backhaul.tx_power_dbm,
                  backhaul.noise_dbm);
     if (a.gain_tx_opt->count() > 0) {
-      require_finite("--gain-tx-dbi", a.gain_tx_dbi);
+      require_finite("--gain-tx-dbi", a.gain_tx_dbi, kMaxDbm);
       backhaul.gain_tx_dbi = a.gain_tx_dbi;
     }
     if (a.gain_rx_opt->count() > 0) {
-      require_finite("--gain-rx-dbi", a.gain_rx_dbi);
+      require_finite("--gain-rx-dbi", a.gain_rx_dbi, kMaxDbm);
       backhaul.gain_rx_dbi = a.gain_rx_dbi;
     }
     if (a.range_opt->count() > 0) {
@@ -161,6 +182,7 @@ void run_link(const LinkArgs& a) {
     out["in_range"] = channel::backhaul_in_range(a.ground_distance_m, backhaul.range_m);
     out["rate_bps"] = b.rate_bps;
   }
+  require_finite_results(out);
   std::cout << out.dump() << "\n";
 }
 
@@ -170,13 +192,14 @@ struct PropulsionArgs {
 };
 
 void run_propulsion(const PropulsionArgs& a) {
-  require_positive("--speed-mps", a.speed_mps);
-  require_finite("--accel-mps2", a.accel_mps2);
+  require_positive("--speed-mps", a.speed_mps, 1000.0);
+  require_finite("--accel-mps2", a.accel_mps2, 1000.0);
   const PropulsionConfig prop;
   nlohmann::json out;
   out["speed_mps"] = a.speed_mps;
   out["accel_mps2"] = a.accel_mps2;
   out["power_w"] = energy::fixed_wing_power_w(a.speed_mps, a.accel_mps2, prop);
+  require_finite_results(out);
   std::cout << out.dump() << "\n";
 }
 
@@ -209,14 +232,28 @@ void register_link_commands(CLI::App& app) {
   link_args->range_opt =
       link->add_option("--range-m", link_args->range_m,
                        "backhaul only: horizontal range to the BS [m] (default 300)");
-  link->callback([link_args] { run_link(*link_args); });
+  // The physics functions refuse inputs outside their domain with std::invalid_argument;
+  // here that is a usage error (exit status 2).
+  link->callback([link_args] {
+    try {
+      run_link(*link_args);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+  });
 
   auto prop_args = std::make_shared<PropulsionArgs>();
   CLI::App* propulsion = app.add_subcommand(
       "propulsion", "Fixed-wing propulsion power P(v, a) of eq. (11), Zeng & Zhang (JSON)");
   propulsion->add_option("--speed-mps", prop_args->speed_mps, "airspeed [m/s], > 0")->required();
   propulsion->add_option("--accel-mps2", prop_args->accel_mps2, "acceleration [m/s^2] (default 0)");
-  propulsion->callback([prop_args] { run_propulsion(*prop_args); });
+  propulsion->callback([prop_args] {
+    try {
+      run_propulsion(*prop_args);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(e.what());
+    }
+  });
 }
 
 }  // namespace uavnav::cli

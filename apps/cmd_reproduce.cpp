@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "config_options.hpp"
 #include "uavnav/experiments/reproduce.hpp"
 
 namespace uavnav::cli {
@@ -23,9 +24,8 @@ void add_common(CLI::App* cmd, experiments::ReproduceOptions& o) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs,-j", o.jobs, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--seed", o.seed,
-                  "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)")
-      ->capture_default_str();
+  add_seed_option(cmd, o.seed,
+                  "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)");
   cmd->add_flag("--quick", o.quick, "Small budget, for trying it out (minutes)");
   cmd->add_option("--set", o.overrides, "Override a config key at every point: KEY=VALUE");
   cmd->add_flag("!--no-plot", o.plot, "Do not call the plotting script");

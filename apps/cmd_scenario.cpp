@@ -54,7 +54,7 @@ void register_scenario_command(CLI::App& app) {
   cmd->add_option("--points", args->points,
                   "number of trajectory points |P| incl. b (overrides scenario.num_points)")
       ->check(CLI::Range(2, 100000));
-  cmd->add_option("--seed", args->seed, "scenario (graph) seed")->capture_default_str();
+  add_seed_option(cmd, args->seed, "scenario (graph) seed");
   cmd->add_flag("--json", args->json, "print JSON instead of a readable summary");
   add_config_options(cmd, args->config);
   cmd->callback([args]() {

@@ -45,8 +45,7 @@ void register_simulate_command(CLI::App& app) {
   cmd->add_option("--episodes", args->episodes, "number of test episodes")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "run seed (graph and test episodes derive from it)")
-      ->capture_default_str();
+  add_seed_option(cmd, args->seed, "run seed (graph and test episodes derive from it)");
   cmd->add_flag("--json", args->json, "print JSON instead of a table");
   add_config_options(cmd, args->config);
   cmd->callback([args] { run_simulate(*args); });

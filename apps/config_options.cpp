@@ -1,5 +1,8 @@
 #include "config_options.hpp"
 
+#include <charconv>
+#include <system_error>
+
 #include "uavnav/core/config_io.hpp"
 
 namespace uavnav::cli {
@@ -23,6 +26,23 @@ void add_config_options(CLI::App* command, ConfigOptions& options) {
                    "after --config, in order)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
+}
+
+CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help) {
+  const CLI::Validator digits(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const bool all_digits = !text.empty() && text.size() <= 20 &&
+                                text.find_first_not_of("0123456789") == std::string::npos;
+        const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (!all_digits || r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+          return "--seed = '" + text.substr(0, 40) +
+                 "': must be a whole number in 0 .. 18446744073709551615 (decimal digits only)";
+        }
+        return "";
+      },
+      "SEED");
+  return command->add_option("--seed", seed, help)->check(digits)->capture_default_str();
 }
 
 }  // namespace uavnav::cli

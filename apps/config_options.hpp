@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,5 +24,9 @@ struct ConfigOptions {
 
 // Adds --config and --set to `command`; `options` must outlive the parse.
 void add_config_options(CLI::App* command, ConfigOptions& options);
+
+// A --seed option: decimal digits only, 0 .. 2^64 - 1. Refuses "-1" (which would wrap),
+// "2^64" and more, "1e26", "" and anything else with exit status 2.
+CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help);
 
 }  // namespace uavnav::cli

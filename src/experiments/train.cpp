@@ -215,6 +215,23 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
   const std::string path = model_file_path(dir_or_file);
   rl::LoadedModel model = rl::load_model(path);
   check_model_fits(model.meta, game, path);
+  // The model fixes its [agent] section: a key the user set (differs from the default) to a
+  // value other than the model's would be silently ignored, so it is refused.
+  const nlohmann::json mine = config_to_json(game.config())["agent"];
+  const nlohmann::json defaults = config_to_json(Config{})["agent"];
+  const nlohmann::json trained =
+      config_to_json(config_from_toml(model.meta.config_toml, path))["agent"];
+  std::string ignored;
+  for (auto it = mine.begin(); it != mine.end(); ++it) {
+    if (*it != defaults[it.key()] && *it != trained[it.key()]) {
+      ignored += (ignored.empty() ? "" : ", ") + std::string("agent.") + it.key() + " = " +
+                 it->dump() + " (the model's: " + trained[it.key()].dump() + ")";
+    }
+  }
+  if (!ignored.empty()) {
+    throw ConfigError("--policy '" + dir_or_file + "': the model fixes its [agent] settings, so " +
+                      ignored + " would be ignored; remove them");
+  }
   return std::make_unique<ModelPolicy>(std::move(model.net), model_view(model.meta, path),
                                        model.meta.algo);
 }

@@ -24,8 +24,8 @@ namespace {
 }  // namespace
 
 void validate_agent_config(const AgentConfig& c) {
-  if (c.hidden_layers < 0 || c.hidden_layers > 16)
-    bad("hidden_layers", std::to_string(c.hidden_layers), "in [0, 16]");
+  if (c.hidden_layers < 1 || c.hidden_layers > 16)
+    bad("hidden_layers", std::to_string(c.hidden_layers), "in [1, 16]");
   if (c.hidden_units < 1 || c.hidden_units > 4096)
     bad("hidden_units", std::to_string(c.hidden_units), "in [1, 4096]");
   if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad("gamma", std::to_string(c.gamma), "in [0, 1]");
@@ -48,6 +48,46 @@ void validate_agent_config(const AgentConfig& c) {
   if (c.train_episodes < 0) bad("train_episodes", std::to_string(c.train_episodes), ">= 0");
   if (c.learn_start_steps < 0)
     bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 0");
+}
+
+std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size, int num_actions) {
+  const std::vector<int> shape = network_shape(c, obs_size, num_actions);
+  std::uint64_t params = 0, widest = 0;
+  for (std::size_t l = 1; l < shape.size(); ++l) {
+    params += static_cast<std::uint64_t>(shape[l - 1]) * shape[l] + shape[l];
+    widest = std::max<std::uint64_t>(widest, shape[l]);
+  }
+  const std::uint64_t batch = algo == Algo::kDqn ? 1 : static_cast<std::uint64_t>(c.batch_size);
+  const std::uint64_t memory =
+      algo == Algo::kDqn ? 1 : static_cast<std::uint64_t>(c.replay_capacity);
+  // Online, target, gradient and the optimiser's two moments; workspaces per layer and batch
+  // column; per transition two observations, the next mask and four scalars.
+  const std::uint64_t network =
+      5 * params * sizeof(float) + 3 * batch * (widest + obs_size) * shape.size() * sizeof(float);
+  const std::uint64_t replay =
+      memory * (2 * static_cast<std::uint64_t>(obs_size) * sizeof(float) + num_actions + 16);
+  return network + replay;
+}
+
+void check_agent_memory(Algo algo, const AgentConfig& c, int obs_size, int num_actions) {
+  const std::uint64_t bytes = estimate_agent_bytes(algo, c, obs_size, num_actions);
+  if (bytes <= kMaxAgentBytes) return;
+  AgentConfig no_replay = c;
+  no_replay.replay_capacity = 1;
+  const bool replay_dominates =
+      estimate_agent_bytes(algo, no_replay, obs_size, num_actions) * 2 < bytes;
+  const std::string mib = std::to_string(bytes >> 20) + " MiB";
+  if (replay_dominates) {
+    bad("replay_capacity", std::to_string(c.replay_capacity),
+        "smaller: the agent would need about " + mib + " (" + std::to_string(obs_size) +
+            " inputs per observation), more than the " + std::to_string(kMaxAgentBytes >> 30) +
+            " GiB limit");
+  }
+  bad("hidden_units",
+      std::to_string(c.hidden_units) +
+          " with agent.hidden_layers = " + std::to_string(c.hidden_layers),
+      "smaller: the network would need about " + mib + ", more than the " +
+          std::to_string(kMaxAgentBytes >> 30) + " GiB limit");
 }
 
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_actions) {
@@ -75,7 +115,8 @@ int GreedyActor::act(const Mlp& net, std::span<const float> obs,
 DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
                    std::uint64_t seed)
     : algo_(algo),
-      config_((validate_agent_config(config), config)),
+      config_((validate_agent_config(config),
+               check_agent_memory(algo, config, obs_size, num_actions), config)),
       obs_size_(obs_size),
       num_actions_(num_actions),
       batch_size_(algo == Algo::kDqn ? 1 : config.batch_size),

@@ -32,6 +32,15 @@ void validate_agent_config(const AgentConfig& config);
 // Network shape {obs, hidden_units x hidden_layers, actions}.
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_actions);
 
+// What an agent of this shape allocates, estimated from the config (networks, optimiser,
+// workspaces, replay memory), and the check that it stays below kMaxAgentBytes: run before
+// any allocation, so that agent.replay_capacity = 1e7 or 16 x 4096 hidden units end with a
+// ConfigError naming the key instead of std::bad_alloc.
+inline constexpr std::uint64_t kMaxAgentBytes = std::uint64_t{4} << 30;
+std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& config, int obs_size,
+                                   int num_actions);
+void check_agent_memory(Algo algo, const AgentConfig& config, int obs_size, int num_actions);
+
 // Linear epsilon schedule: epsilon_start at episode 0 to epsilon_end at episode
 // epsilon_decay_episodes, constant afterwards.
 double epsilon_at(const AgentConfig& config, int episode);
