@@ -25,6 +25,8 @@ int run(int argc, char** argv) {
   uavnav::cli::register_reproduce_commands(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {  // a command's own non-zero status (reproduce: 3)
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
