@@ -111,6 +111,8 @@ TEST(Reproduce, MpiTwoRanksGiveTheThreadedResult) {
       sweep(mpi, "--jobs 1"));
   ASSERT_EQ(r.status, 0) << r.output;
   expect_same_outputs(threaded, mpi);
+  // The final line counts the jobs of every rank, not only rank 0's.
+  EXPECT_NE(r.output.find("12 jobs (0 already finished, 12 run)"), std::string::npos) << r.output;
 }
 
 TEST(Reproduce, BadInputIsRefusedWithStatus2) {
