@@ -12,6 +12,7 @@
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/hash.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/metrics.hpp"
@@ -100,22 +101,6 @@ std::string value_to_override_text(const toml::node& node, const std::string& pa
   }
   if (node.is_boolean()) return *node.value<bool>() ? "true" : "false";
   return format_axis_value(as_number(node, path, key));
-}
-
-std::uint64_t fnv1a64(std::string_view text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-std::string hex16(std::uint64_t v) {
-  static const char* kDigits = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int i = 15; i >= 0; --i, v >>= 4) s[i] = kDigits[v & 0xF];
-  return s;
 }
 
 std::string join(const std::vector<std::string>& items) {

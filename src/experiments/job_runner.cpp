@@ -15,6 +15,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/hash.hpp"
 #include "uavnav/env/metrics.hpp"
 
 #ifdef UAVNAV_HAVE_MPI
@@ -31,15 +32,7 @@ std::string result_path(const RunnerOptions& options, const JobSpec& job) {
 // The checksum of a job file: FNV-1a 64 of the result's canonical dump without the field.
 std::string result_checksum(nlohmann::json result) {
   result.erase("checksum");
-  const std::string text = result.dump();
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
+  return hex16(fnv1a64(result.dump()));
 }
 
 // Why a job file cannot be reused, or "" when it can: valid JSON of at most 64 MiB with the

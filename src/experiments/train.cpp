@@ -9,6 +9,7 @@
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/hash.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/rl/dqn.hpp"
@@ -24,12 +25,6 @@ constexpr const char* kCsvHeader = "episode,return,mean_aoi,mean_ee,epsilon,mean
 std::string fmt(double x) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.9g", x);
-  return buf;
-}
-
-std::string hex64(std::uint64_t x) {
-  char buf[20];
-  std::snprintf(buf, sizeof(buf), "%016" PRIx64, x);
   return buf;
 }
 
@@ -52,7 +47,7 @@ std::uint64_t graph_fingerprint(const scenario::TrajectoryGraph& g) {
     }
   }
   for (const double h : g.uav_altitudes_m) put(h);
-  return rl::fnv1a64(bytes);
+  return fnv1a64(bytes);
 }
 
 std::string csv_row(const rl::EpisodeStats& s, const env::EpisodeMetrics& m) {
@@ -148,7 +143,7 @@ nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed) 
            "a = sum_u m_u * moves_per_uav^u; m_u = 0 stay, k = k-th neighbour of the UAV's point"},
           {"horizon_slots", game.horizon_slots()},
           {"graph_seed", graph_seed},
-          {"graph_fingerprint", hex64(graph_fingerprint(game.graph()))}};
+          {"graph_fingerprint", hex16(graph_fingerprint(game.graph()))}};
 }
 
 AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {

@@ -9,6 +9,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/hash.hpp"
 
 namespace uavnav::rl {
 
@@ -41,15 +42,6 @@ std::size_t type_size(const std::string& type) {
 }
 
 }  // namespace
-
-std::uint64_t fnv1a64(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    h ^= static_cast<std::uint8_t>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
 
 void ModelFileWriter::add_f32(const std::string& name, std::span<const float> values) {
   blocks_.push_back({{"name", name}, {"type", "f32"}, {"count", values.size()}});
@@ -320,13 +312,12 @@ void save_checkpoint(const std::string& path, const DqnAgent& agent, const Model
   w.add_f32("optimizer_v", as_span(opt.v));
   w.add_f32("replay_obs", head(as_span(mem.obs()), obs * filled));
   w.add_f32("replay_next_obs", head(as_span(mem.next_obs()), obs * filled));
-  const std::vector<std::int32_t> actions(mem.actions().begin(),
-                                          mem.actions().begin() + filled);
+  const std::vector<std::int32_t> actions(mem.actions().begin(), mem.actions().begin() + filled);
   w.add_i32("replay_actions", actions);
   w.add_f32("replay_rewards", head(as_span(mem.rewards()), filled));
   w.add_f32("replay_next_values", head(as_span(mem.next_values()), filled));
-  w.add_u8("replay_done", std::span<const std::uint8_t>(mem.done()).first(
-                              static_cast<std::size_t>(filled)));
+  w.add_u8("replay_done",
+           std::span<const std::uint8_t>(mem.done()).first(static_cast<std::size_t>(filled)));
   w.add_u8("replay_next_masks", std::span<const std::uint8_t>(mem.next_masks())
                                     .first(static_cast<std::size_t>(filled * mem.num_actions())));
   w.write(path);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_run.hpp"
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/random.hpp"
 
@@ -17,36 +18,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int status = -1;  // exit status, 128 + signal, or 137 when the timeout killed it
-  std::string output;
-};
+using uavnav::cli_test::CliRun;
 
-Outcome run_cli(const std::string& args) {
-  Outcome r;
-  const std::string command =
-      "timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+CliRun run_cli(const std::string& args) { return uavnav::cli_test::run_uavnav(args); }
 
 // The command's statuses: 0 ok, 1 failure, 2 usage/config/input error, 3 figures missing.
-void expect_no_crash_no_hang(const Outcome& r, const std::string& what) {
+void expect_no_crash_no_hang(const CliRun& r, const std::string& what) {
   EXPECT_TRUE(r.status >= 0 && r.status <= 3) << what << " -> status " << r.status << "\n"
                                               << r.output.substr(0, 400);
 }
 
-// Single-quoted for popen's shell.
-std::string sh(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+std::string sh(const std::string& text) { return uavnav::cli_test::shell_quote(text); }
 
 template <typename T>
 const T& pick(Rng& rng, const std::vector<T>& items) {
@@ -133,10 +115,13 @@ TEST(CliFuzz, RandomArgumentListsNeverCrashOrHang) {
       }
     }
     if (known_bad) args += " --no-such-option";
-    const Outcome r = run_cli(args);
+    const CliRun r = run_cli(args);
     expect_no_crash_no_hang(r, args);
-    if (known_bad) EXPECT_NE(r.status, 0) << args;
-    if (!known_bad) ++(r.status == 0 ? accepted : refused);
+    if (known_bad) {
+      EXPECT_NE(r.status, 0) << args;
+    } else {
+      ++(r.status == 0 ? accepted : refused);
+    }
   }
   // The pass must reach both outcomes, or it tests nothing.
   EXPECT_GT(accepted, 3);
@@ -187,21 +172,22 @@ const std::vector<std::string> kTomlTokens = {
 
 TEST(CliFuzz, MutatedConfigFilesAreAcceptedWholeOrRefused) {
   const fs::path base = fresh("toml");
-  const Outcome defaults = run_cli("config");
+  const CliRun defaults = run_cli("config");
   ASSERT_EQ(defaults.status, 0);
   Rng rng(7);
   int accepted = 0;
   for (int k = 0; k < 40; ++k) {
-    const std::string file = (base / ("c" + std::to_string(k) + ".toml")).string();
+    const std::string file = (base / (std::string("c") + std::to_string(k) + ".toml")).string();
     write_file_atomic(file, mutate(rng, defaults.output, kTomlTokens));
-    const Outcome r = run_cli("config --config " + file);
+    const CliRun r = run_cli("config --config " + file);
     expect_no_crash_no_hang(r, file);
     EXPECT_NE(r.status, 1) << file << "\n" << r.output.substr(0, 300);  // 0 or a clear 2
     if (r.status == 0) {  // accepted: what it prints must read back the same
       ++accepted;
-      const std::string again = (base / ("again" + std::to_string(k) + ".toml")).string();
+      const std::string again =
+          (base / (std::string("again") + std::to_string(k) + ".toml")).string();
       write_file_atomic(again, r.output);
-      const Outcome back = run_cli("config --config " + again);
+      const CliRun back = run_cli("config --config " + again);
       EXPECT_EQ(back.status, 0) << file;
       EXPECT_EQ(back.output, r.output) << file;
     }
@@ -215,10 +201,10 @@ TEST(CliFuzz, MutatedExperimentFilesRunOrAreRefused) {
   const std::string tiny = read_file(std::string(UAVNAV_TEST_DATA_DIR) + "/data/tiny_sweep.toml");
   Rng rng(11);
   for (int k = 0; k < 20; ++k) {
-    const std::string file = (base / ("e" + std::to_string(k) + ".toml")).string();
+    const std::string file = (base / (std::string("e") + std::to_string(k) + ".toml")).string();
     write_file_atomic(file, mutate(rng, tiny, kTomlTokens));
-    const Outcome r = run_cli("sweep --no-plot --jobs 1 --config " + file + " --out " +
-                              (base / ("o" + std::to_string(k))).string());
+    const CliRun r = run_cli("sweep --no-plot --jobs 1 --config " + file + " --out " +
+                             (base / (std::string("o") + std::to_string(k))).string());
     expect_no_crash_no_hang(r, file);
     EXPECT_NE(r.status, 1) << file << "\n" << r.output.substr(0, 300);
   }
@@ -241,9 +227,9 @@ TEST(CliFuzz, DamagedModelFilesAreAlwaysRefused) {
         bytes[at] = static_cast<char>(bytes[at] ^ (1 << rng.uniform_int(8)));
       }
     }
-    const std::string file = (base / ("bad" + std::to_string(k) + ".uavnav")).string();
+    const std::string file = (base / (std::string("bad") + std::to_string(k) + ".uavnav")).string();
     write_file_atomic(file, bytes);
-    const Outcome r = run_cli("evaluate --episodes 1 --model " + file);
+    const CliRun r = run_cli("evaluate --episodes 1 --model " + file);
     expect_no_crash_no_hang(r, file);
     EXPECT_EQ(r.status, 2) << file << "\n" << r.output.substr(0, 300);
   }

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_run.hpp"
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/rl/model_file.hpp"
@@ -25,24 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;  // exit status; 124 when `timeout` stopped it; 128 + n for a signal
-  std::string output;
-};
+using uavnav::cli_test::CliRun;
 
-// Runs the command (with a 60 s timeout, so that a hang fails instead of blocking the suite).
-CliRun run(const std::string& args) {
-  CliRun r;
-  const std::string command =
-      "timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
+CliRun run(const std::string& args) { return uavnav::cli_test::run_uavnav(args); }
 
 fs::path fresh(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("uavnav_hardening_" + name);
@@ -53,12 +39,7 @@ fs::path fresh(const std::string& name) {
 
 std::string tiny_sweep() { return std::string(UAVNAV_TEST_DATA_DIR) + "/data/tiny_sweep.toml"; }
 
-// Quoted for the test's own shell (popen): single quotes, with ' written as '\''.
-std::string sh(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+std::string sh(const std::string& text) { return uavnav::cli_test::shell_quote(text); }
 
 bool have_matplotlib() {
   return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0 ||
@@ -103,7 +84,11 @@ TEST(Hardening, DeepTomlNestingIsRefusedWithStatus2) {
   std::string dotted = "a";
   for (int k = 0; k < 50000; ++k) dotted += ".a";
   std::string headers;
-  for (int k = 0; k < 2000; ++k) headers += "[" + std::string(2 * k + 1, 'a') + "]\n";
+  for (int k = 0; k < 2000; ++k) {
+    headers += '[';
+    headers.append(static_cast<std::size_t>(2 * k + 1), 'a');
+    headers += "]\n";
+  }
   std::string headers_dotted;
   std::string name = "s";
   for (int k = 0; k < 40; ++k) {
@@ -202,8 +187,8 @@ TEST(Hardening, HugeSizesAreRefusedBeforeAllocating) {
 // 6. A failed write is a failure: stdout to a full device, and plotting that cannot write.
 TEST(Hardening, FailedWritesExitNonZero) {
   if (fs::exists("/dev/full")) {
-    for (const std::string& args : {"config", "scenario --points 6 --json",
-                                    "simulate --policy stay --points 6 --episodes 1 --json"}) {
+    for (const char* args : {"config", "scenario --points 6 --json",
+                             "simulate --policy stay --points 6 --episodes 1 --json"}) {
       const int status = std::system(
           (std::string(UAVNAV_CLI_PATH) + " " + args + " >/dev/full 2>/dev/null").c_str());
       EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << args;
@@ -315,13 +300,14 @@ TEST(Hardening, BadOutputsAndExperimentsFailBeforeAnyJob) {
 // 12. Values that used to be accepted silently.
 TEST(Hardening, SilentAcceptanceIsGone) {
   const fs::path base = fresh("silent");
-  for (const std::string& seed : {"-1", "18446744073709551616", "1e26", "''", "0x10"}) {
-    EXPECT_EQ(run("scenario --points 6 --seed " + seed).status, 2) << seed;
-    EXPECT_EQ(run("simulate --policy stay --episodes 1 --seed " + seed).status, 2) << seed;
+  for (const char* seed : {"-1", "18446744073709551616", "1e26", "''", "0x10"}) {
+    EXPECT_EQ(run(std::string("scenario --points 6 --seed ") + seed).status, 2) << seed;
+    EXPECT_EQ(run(std::string("simulate --policy stay --episodes 1 --seed ") + seed).status, 2)
+        << seed;
   }
   EXPECT_EQ(run("scenario --points 6 --seed 18446744073709551615").status, 0);
   // Unknown keys and sections in experiment files.
-  for (const std::string& extra : {"\n[nonsense]\nx = 1\n", "\n[quick]\nseedz = 1\n"}) {
+  for (const char* extra : {"\n[nonsense]\nx = 1\n", "\n[quick]\nseedz = 1\n"}) {
     write_file_atomic((base / "x.toml").string(), read_file(tiny_sweep()) + extra);
     const CliRun r = run("sweep --no-plot --config " + (base / "x.toml").string() + " --out " +
                          (base / "o").string());

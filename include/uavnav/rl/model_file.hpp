@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "uavnav/core/hash.hpp"
 #include "uavnav/rl/dqn.hpp"
 
 namespace uavnav::rl {
@@ -30,7 +31,7 @@ namespace uavnav::rl {
 inline constexpr std::string_view kModelMagic = "UAVNAVQN";
 inline constexpr std::uint32_t kModelFormatVersion = 1;
 
-std::uint64_t fnv1a64(std::string_view bytes);
+using uavnav::fnv1a64;  // the file checksum (core/hash.hpp)
 
 // Builds a file: header fields plus typed blocks.
 class ModelFileWriter {
