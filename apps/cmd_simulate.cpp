@@ -18,11 +18,16 @@ struct SimulateArgs {
   int episodes = 100;
   std::uint64_t seed = 1;
   bool json = false;
+  bool playthrough = false;
   ConfigOptions config;
 };
 
 void run_simulate(const SimulateArgs& args) {
   const Config config = args.config.build(args.points);
+  if (args.playthrough) {
+    std::cout << experiments::playthrough_text(config, args.policy, args.episodes, args.seed);
+    return;
+  }
   const experiments::SimulateReport report =
       experiments::simulate(config, args.policy, args.episodes, args.seed);
   std::cout << (args.json ? experiments::simulate_report_json(report)
@@ -47,6 +52,8 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   add_seed_option(cmd, args->seed, "run seed (graph and test episodes derive from it)");
   cmd->add_flag("--json", args->json, "print JSON instead of a table");
+  cmd->add_flag("--playthrough", args->playthrough,
+                "print every slot (action, observation hash, reward, metrics) as CSV instead");
   add_config_options(cmd, args->config);
   cmd->callback([args] { run_simulate(*args); });
 }

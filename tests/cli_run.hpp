@@ -10,15 +10,15 @@ namespace uavnav::cli_test {
 
 struct CliRun {
   int status = -1;     // exit status; 128 + n for signal n (137: the 60 s timeout killed it)
-  std::string output;  // stdout and stderr together
+  std::string output;  // stdout and stderr together (or stdout alone)
 };
 
 // Runs `uavnav ARGS` through the shell with a 60 s timeout, so that a hang fails the test
-// instead of blocking the suite.
-inline CliRun run_uavnav(const std::string& args) {
+// instead of blocking the suite. With stdout_only, stderr is discarded.
+inline CliRun run_uavnav(const std::string& args, bool stdout_only = false) {
   CliRun r;
-  const std::string command =
-      "timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1";
+  const std::string command = "timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args +
+                              (stdout_only ? " 2>/dev/null" : " 2>&1");
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
   char buffer[4096];

@@ -1,11 +1,14 @@
 #include "uavnav/experiments/simulate.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/hash.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/train.hpp"
@@ -70,6 +73,45 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
   report.horizon_slots = game.horizon_slots();
   report.metrics = summarise(run_episodes(game, *policy, episodes, seed, Stream::kTestEpisode));
   return report;
+}
+
+std::string playthrough_text(const Config& config, const std::string& policy_spec, int episodes,
+                             std::uint64_t seed) {
+  if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
+  const env::UavGame game(config, seed);
+  const std::unique_ptr<env::Policy> policy = make_policy(policy_spec, game);
+  std::string out = "# uavnav playthrough: policy " + policy->name() + ", seed " +
+                    std::to_string(seed) + ", |P| = " + std::to_string(game.num_points()) +
+                    ", |U| = " + std::to_string(game.num_uavs()) + "\n" +
+                    "episode,slot,action,obs_fnv,reward,normalised_ee,mean_aoi,uplink_bits,"
+                    "delivered_bits,energy_j,violations_15_16_17_18\n";
+  const auto exact = [](double v) {
+    char buffer[64];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, r.ptr);
+  };
+  std::vector<float> obs(static_cast<std::size_t>(game.observation_size()));
+  for (int k = 0; k < episodes; ++k) {
+    const std::uint64_t episode_seed =
+        derive_seed(seed, Stream::kTestEpisode, static_cast<std::uint64_t>(k));
+    const std::unique_ptr<env::UavState> state = game.new_state(episode_seed);
+    policy->begin_episode(episode_seed);
+    while (!state->is_terminal()) {
+      state->observation(obs);
+      const std::uint64_t obs_hash = fnv1a64(
+          std::string_view(reinterpret_cast<const char*>(obs.data()), obs.size() * sizeof(float)));
+      const int action = policy->select_action(*state);
+      const double reward = state->apply_action(action);
+      const env::StepRecord& r = state->last_step();
+      out += std::to_string(k) + "," + std::to_string(r.slot) + "," + std::to_string(action) + "," +
+             hex16(obs_hash) + "," + exact(reward) + "," + exact(r.normalised_ee) + "," +
+             exact(r.mean_normalised_aoi) + "," + exact(r.uplink_bits) + "," +
+             exact(r.delivered_bits) + "," + exact(r.energy_j) + "," +
+             (r.trajectory_violated ? "1" : "0") + (r.coverage_violated ? "1" : "0") +
+             (r.energy_violated ? "1" : "0") + (r.aoi_violated ? "1" : "0") + "\n";
+    }
+  }
+  return out;
 }
 
 std::string simulate_report_json(const SimulateReport& report) {

@@ -52,6 +52,13 @@ struct SimulateReport {
 SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
                         std::uint64_t seed);
 
+// `uavnav simulate --playthrough`: the same episodes slot by slot, as CSV text with exact
+// numbers (shortest round-trip form), for golden tests (tests/golden/): per slot the joint
+// action, an FNV-1a hash of the observation before it, the reward, the normalised EE, the
+// mean normalised AoI, the uplink and delivered bits, the energy and the (15)-(18) flags.
+std::string playthrough_text(const Config& config, const std::string& policy_spec, int episodes,
+                             std::uint64_t seed);
+
 // The report as JSON (fixed key order, deterministic text, trailing newline) and as a table.
 std::string simulate_report_json(const SimulateReport& report);
 std::string simulate_report_table(const SimulateReport& report);
