@@ -201,6 +201,9 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(agent, epsilon_end), closed(0, 1), "final exploration probability"},
       {UAVNAV_KEY(agent, epsilon_decay_episodes), closed(0, 1e7),
        "episodes of linear decay from epsilon_start to epsilon_end"},
+      {UAVNAV_KEY(agent, epsilon_decay_max_fraction), closed(0, 1),
+       "the decay is at most this fraction of agent.train_episodes (so a short budget still "
+       "ends exploiting); 0 = no cap"},
       {UAVNAV_KEY(agent, train_episodes), closed(0, 1e7), "default training budget, episodes"},
       {UAVNAV_KEY(agent, learn_start_steps), closed(0, 1e9),
        "transitions collected before the first update"},
@@ -686,11 +689,12 @@ void check_combinations(const Config& c) {
   }
   std::int64_t joint_actions = 1;
   for (int u = 0; u < s.num_uavs; ++u) joint_actions *= s.max_degree + 1;
-  if (joint_actions > 4096) {
-    inconsistent("scenario.max_degree = " + std::to_string(s.max_degree) +
-                     ", scenario.num_uavs = " + std::to_string(s.num_uavs),
-                 "the joint action space (max_degree + 1)^num_uavs = " +
-                     std::to_string(joint_actions) + " exceeds 4096 Q-network outputs");
+  if (joint_actions > kMaxJointActions) {
+    inconsistent(
+        "scenario.max_degree = " + std::to_string(s.max_degree) +
+            ", scenario.num_uavs = " + std::to_string(s.num_uavs),
+        "the joint action space (max_degree + 1)^num_uavs = " + std::to_string(joint_actions) +
+            " exceeds " + std::to_string(kMaxJointActions) + " Q-network outputs");
   }
   if (s.num_devices_max != 0 && s.num_devices_max < s.num_devices) {
     inconsistent("scenario.num_devices_max = " + std::to_string(s.num_devices_max) +
@@ -926,6 +930,12 @@ void check_toml_nesting(std::string_view text, std::string_view source, int max_
       if (++key_parts > max_depth) refuse("a dotted key or table header with too many parts");
     }
   }
+}
+
+ObservationKind parse_observation(const std::string& name) {
+  if (name == "rich") return ObservationKind::kRich;
+  if (name == "paper") return ObservationKind::kPaper;
+  throw ConfigError("mdp.observation = \"" + printable(name) + "\": must be \"rich\" or \"paper\"");
 }
 
 bool operator==(const Config& a, const Config& b) {

@@ -3,20 +3,28 @@
 #include "uavnav/env/uav_env.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 
 #include "uavnav/channel/air_to_ground.hpp"
 #include "uavnav/channel/backhaul.hpp"
 #include "uavnav/channel/units.hpp"
+#include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/energy/propulsion.hpp"
 
 namespace uavnav::env {
+
+namespace {
+// UAVs are bits of a 32-bit mask (active UAVs, visitors of a point).
+constexpr int kMaxUavs = 32;
+}  // namespace
 
 using scenario::kBsPoint;
 
@@ -91,18 +99,16 @@ void UavGame::init_tables() {
   moves_per_uav_ = graph_.max_degree + 1;
   double actions = 1.0;
   for (int u = 0; u < num_uavs_; ++u) actions *= moves_per_uav_;
-  if (actions > (1 << 22))
+  if (actions > kMaxJointActions) {
     throw ConfigError("(scenario.max_degree + 1)^scenario.num_uavs = " + std::to_string(actions) +
-                      " joint actions: too many (at most 2^22)");
+                      " joint actions: too many (at most " + std::to_string(kMaxJointActions) +
+                      ")");
+  }
   num_actions_ = static_cast<int>(actions);
-  if (num_uavs_ > 32) throw ConfigError("scenario.num_uavs must be <= 32");
-  if (config_.mdp.observation == "rich")
-    rich_observation_ = true;
-  else if (config_.mdp.observation == "paper")
-    rich_observation_ = false;
-  else
-    throw ConfigError("mdp.observation = \"" + config_.mdp.observation +
-                      "\": must be \"rich\" or \"paper\"");
+  if (num_uavs_ > kMaxUavs) {
+    throw ConfigError("scenario.num_uavs must be <= " + std::to_string(kMaxUavs));
+  }
+  rich_observation_ = parse_observation(config_.mdp.observation) == ObservationKind::kRich;
   if (!(sc.slot_s > 0.0) || sc.horizon_slots < 1)
     throw ConfigError("scenario.slot_s must be > 0 and scenario.horizon_slots >= 1");
   if (!(config_.mdp.aoi_ref_slots > 0.0)) throw ConfigError("mdp.aoi_ref_slots must be > 0");
@@ -546,30 +552,30 @@ double UavState::apply_action(int joint_action) {
   double* buf = buffer_bits_.data();
   for (int i = 0; i < I; ++i) buf[i] = std::min(buf[i] + gen_bits, cap_bits);
 
-  // 3. Uplink at the new positions, eqs. (1)-(5). Association: among the active UAVs within
-  // coverage, the one with the highest received power (= the interference-free SINR).
+  // 3. Uplink at the new positions, eqs. (1)-(5). Association (channel::associate_max_sinr):
+  // among the active UAVs within coverage, the one with the highest received power (= the
+  // interference-free SINR, the noise being common); ties to the lowest UAV index.
   const double* gain = ep.gain_w.data();
   const std::uint8_t* in_cov = ep.in_coverage.data();
   int* served = served_scratch_.data();
   const int stride = served_capacity_;
+  std::array<double, kMaxUavs> power_by_uav{};
+  std::array<std::uint8_t, kMaxUavs> eligible{};
+  const std::span<const double> powers(power_by_uav.data(), static_cast<std::size_t>(U));
+  const std::span<const std::uint8_t> candidates(eligible.data(), static_cast<std::size_t>(U));
   for (int u = 0; u < U; ++u) {
     served_count_[u] = 0;
     if (!(active >> u & 1u)) continue;
     const int p = uav_point_[u];
-    const double* gu = gain + static_cast<size_t>(p * U + u) * I;
     int count = 0;
     for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
       const int i = ep.cov_devices[c];
-      const double s = gu[i];
-      bool best = true;
-      for (int v = 0; v < U && best; ++v) {
-        if (v == u || !(active >> v & 1u)) continue;
+      for (int v = 0; v < U; ++v) {
         const int pv = uav_point_[v];
-        if (!in_cov[pv * I + i]) continue;
-        const double sv = gain[static_cast<size_t>(pv * U + v) * I + i];
-        if (sv > s || (sv == s && v < u)) best = false;
+        eligible[v] = (active >> v & 1u) && in_cov[pv * I + i] ? 1 : 0;
+        power_by_uav[v] = eligible[v] ? gain[static_cast<size_t>(pv * U + v) * I + i] : 0.0;
       }
-      if (best) served[u * stride + count++] = i;
+      if (channel::associate_max_sinr(powers, candidates) == u) served[u * stride + count++] = i;
     }
     served_count_[u] = count;
   }

@@ -8,6 +8,7 @@
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/reproduce.hpp"
 #include "uavnav/experiments/simulate.hpp"
+#include "uavnav/experiments/train.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/trainer.hpp"
 
@@ -64,29 +65,21 @@ double curve_return(const env::UavGame& game, const rl::Mlp& net, const AgentVie
   return sum / kCurveEpisodes;
 }
 
-// Algorithm 1, step 2 in memory, exactly as `uavnav train` (the agent's view of the
-// environment: action set, shaping, features): trains on job.train_episodes episodes and
-// returns the network acting greedily on Q (step 3), plus the test-return curve.
+// Algorithm 1, step 2 in memory, through the same AgentTraining as `uavnav train`: trains on
+// job.train_episodes episodes and returns the network acting greedily on Q (step 3), plus
+// the test-return curve.
 std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec& job,
                                          nlohmann::json* curve) {
-  AgentConfig agent_config = job.config.agent;
-  agent_config.train_episodes = job.train_episodes;
-  // A budget shorter than the exploration schedule (--quick) still ends exploiting: the
-  // schedule is compressed to 60% of the budget (docs/reproduce.md).
-  agent_config.epsilon_decay_episodes =
-      std::min(agent_config.epsilon_decay_episodes, std::max(1, job.train_episodes * 6 / 10));
-  const AgentView view = agent_view(agent_config);
-  const AgentGame agent_game(game, view);
-  rl::DqnAgent agent(rl::parse_algo(job.algorithm), agent_config, agent_game.observation_size(),
-                     game.num_distinct_actions(), job.seed);
-  rl::Trainer trainer(agent_game, agent, job.seed);
+  AgentTraining training(game, job.algorithm, job.config.agent, job.train_episodes, job.seed);
+  rl::DqnAgent& agent = training.agent();
+  const AgentView& view = training.view();
   const int every = std::max(1, job.train_episodes / kCurvePoints);
   *curve = nlohmann::json::array();
   curve->push_back(
       {{"episode", 0},
        {"test_return", curve_return(game, agent.online(), view, job.algorithm, job.seed)}});
   for (int e = 0; e < job.train_episodes; ++e) {
-    trainer.run_episode(e);
+    training.run_episode(e);
     if ((e + 1) % every == 0 || e + 1 == job.train_episodes) {
       curve->push_back(
           {{"episode", e + 1},

@@ -231,6 +231,23 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
                                        model.meta.algo);
 }
 
+AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo,
+                             const AgentConfig& config, int episodes, std::uint64_t seed)
+    : config_([&] {
+        AgentConfig c = config;
+        c.train_episodes = episodes;
+        return c;
+      }()),
+      view_(agent_view(config_)),
+      agent_game_(game, view_),
+      agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
+             game.num_distinct_actions(), seed),
+      trainer_(agent_game_, agent_, seed) {}
+
+const env::UavState& AgentTraining::state() const {
+  return dynamic_cast<const AgentState&>(trainer_.state()).base();
+}
+
 TrainResult train(const TrainOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const rl::Algo algo = rl::parse_algo(o.algo);
@@ -247,9 +264,8 @@ TrainResult train(const TrainOptions& o) {
   const DirectoryLock lock(o.out_dir);  // one writer per model directory
   remove_stale_temp_files(o.out_dir);
   const env::UavGame game(config, o.seed);
-  const AgentGame agent_game(game, agent_view(config.agent));
-  rl::DqnAgent agent(algo, config.agent, agent_game.observation_size(), game.num_distinct_actions(),
-                     o.seed);
+  AgentTraining training(game, o.algo, config.agent, episodes, o.seed);
+  rl::DqnAgent& agent = training.agent();
   rl::ModelMeta meta;
   meta.algo = rl::algo_name(algo);
   meta.layer_sizes = agent.online().layer_sizes();
@@ -294,7 +310,6 @@ TrainResult train(const TrainOptions& o) {
   }
   write_file_atomic((dir / kConfigFile).string(), config_to_toml(config));
 
-  rl::Trainer trainer(agent_game, agent, o.seed);
   auto save_progress = [&](int next_episode) {
     meta.episodes = next_episode;
     std::string log;
@@ -306,8 +321,8 @@ TrainResult train(const TrainOptions& o) {
   int ran = 0;
   const std::int64_t steps0 = agent.env_steps(), updates0 = agent.updates();
   for (; e < episodes && (o.stop_after < 0 || ran < o.stop_after); ++e, ++ran) {
-    const rl::EpisodeStats stats = trainer.run_episode(e);
-    const auto& state = dynamic_cast<const AgentState&>(trainer.state()).base();
+    const rl::EpisodeStats stats = training.run_episode(e);
+    const env::UavState& state = training.state();
     const env::EpisodeMetrics metrics = state.metrics();
     rows.push_back(csv_row(stats, metrics));
     result.returns.push_back(metrics.cumulative_reward);

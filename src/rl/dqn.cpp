@@ -97,9 +97,21 @@ std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_
   return shape;
 }
 
+int epsilon_decay_length(const AgentConfig& c) {
+  int length = c.epsilon_decay_episodes;
+  if (c.epsilon_decay_max_fraction > 0.0 && c.train_episodes > 0) {
+    // floor(fraction x budget), at least 1; the 1e-9 keeps 0.6 x 40 at 24, not 23.
+    const int cap = std::max(
+        1, static_cast<int>(std::floor(c.epsilon_decay_max_fraction * c.train_episodes + 1e-9)));
+    length = std::min(length, cap);
+  }
+  return length;
+}
+
 double epsilon_at(const AgentConfig& c, int episode) {
-  if (c.epsilon_decay_episodes <= 0 || episode >= c.epsilon_decay_episodes) return c.epsilon_end;
-  const double f = static_cast<double>(episode) / c.epsilon_decay_episodes;
+  const int length = epsilon_decay_length(c);
+  if (length <= 0 || episode >= length) return c.epsilon_end;
+  const double f = static_cast<double>(episode) / length;
   return c.epsilon_start + f * (c.epsilon_end - c.epsilon_start);
 }
 
@@ -212,21 +224,6 @@ double DqnAgent::update(const Batch& batch) {
 void DqnAgent::set_counters(std::int64_t env_steps, std::int64_t updates) {
   env_steps_ = env_steps;
   updates_ = updates;
-}
-
-QPolicy::QPolicy(Mlp net, std::string name)
-    : net_(std::move(net)),
-      name_(std::move(name)),
-      actor_(net_),
-      obs_(net_.input_size()),
-      mask_(net_.output_size()) {}
-
-int QPolicy::select_action(const env::State& state) {
-  state.observation(obs_);
-  state.legal_actions_mask(mask_);
-  const int a = actor_.act(net_, obs_, mask_);
-  if (a < 0) throw std::invalid_argument("QPolicy: no valid action");
-  return a;
 }
 
 }  // namespace uavnav::rl

@@ -87,7 +87,8 @@ struct AgentConfig {
   int target_sync_steps = 100;       // theta^- <- theta every this many updates
   double epsilon_start = 1.0;
   double epsilon_end = 0.05;
-  int epsilon_decay_episodes = 300;  // linear decay length
+  int epsilon_decay_episodes = 300;  // linear decay length (capped, see next)
+  double epsilon_decay_max_fraction = 0.6;  // decay ends by this share of the budget; 0: no cap
   int train_episodes = 1000;         // default training budget
   int learn_start_steps = 64;        // transitions collected before the first update
   std::string action_set = "safe";   // "safe": valid moves keeping (15); "valid": all valid
@@ -100,6 +101,12 @@ struct BaselineConfig {
   std::string greedy_tie_break = "ee";  // "ee", "random" or "first" (lowest index)
   int patrol_dwell_slots = 3;           // slots the patrol stays at each target
 };
+
+// Limits that several layers check: defined once here.
+inline constexpr int kMaxJointActions = 4096;  // (max_degree + 1)^num_uavs: Q-network outputs
+
+// mdp.observation, parsed once (parse_observation in config_io.hpp).
+enum class ObservationKind { kRich, kPaper };
 
 struct Config {
   ScenarioConfig scenario;

@@ -56,6 +56,9 @@ Config config_from_json(const nlohmann::json& json);
 // line. Every TOML input (config files, --set, experiment files) passes through it.
 void check_toml_nesting(std::string_view text, std::string_view source, int max_depth = 32);
 
+// mdp.observation as an enum; ConfigError naming the allowed values.
+ObservationKind parse_observation(const std::string& name);
+
 // Field-by-field equality over the schema (doubles compared exactly).
 bool operator==(const Config& a, const Config& b);
 

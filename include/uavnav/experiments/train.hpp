@@ -15,6 +15,7 @@
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/rl/model_file.hpp"
+#include "uavnav/rl/trainer.hpp"
 
 namespace uavnav::env {
 class UavGame;
@@ -28,6 +29,34 @@ inline constexpr const char* kCheckpointFile = "checkpoint.uavnav";  // to resum
 inline constexpr const char* kConfigFile = "config.toml";            // the full config used
 inline constexpr const char* kTrainingCsv = "training.csv";          // one row per episode
 inline constexpr const char* kTimingJson = "timing.json";  // wall-clock (not reproducible)
+
+// The one training setup of `uavnav train` and `uavnav reproduce` (Algorithm 1, step 2): the
+// agent's view of the environment (agent_view), the DQN agent and rl::Trainer, built from the
+// run's [agent] config with agent.train_episodes set to the budget. Every budget-dependent
+// schedule is a config key applied in rl (agent.epsilon_decay_max_fraction); nothing here
+// changes the config.
+class AgentTraining {
+ public:
+  AgentTraining(const env::UavGame& game, const std::string& algo, const AgentConfig& config,
+                int episodes, std::uint64_t seed);
+  AgentTraining(const AgentTraining&) = delete;
+  AgentTraining& operator=(const AgentTraining&) = delete;
+
+  // Training episode `episode` (0-based); throws rl::TrainingDiverged.
+  rl::EpisodeStats run_episode(int episode) { return trainer_.run_episode(episode); }
+  // The environment state of the episode just played (its metrics).
+  const env::UavState& state() const;
+  rl::DqnAgent& agent() { return agent_; }
+  const AgentView& view() const { return view_; }
+  const AgentConfig& config() const { return config_; }
+
+ private:
+  AgentConfig config_;
+  AgentView view_;
+  AgentGame agent_game_;
+  rl::DqnAgent agent_;
+  rl::Trainer trainer_;
+};
 
 struct TrainOptions {
   std::string algo = "dqn-replay";  // "dqn-replay" | "dqn"

@@ -44,6 +44,9 @@ void check_agent_memory(Algo algo, const AgentConfig& config, int obs_size, int 
 // Linear epsilon schedule: epsilon_start at episode 0 to epsilon_end at episode
 // epsilon_decay_episodes, constant afterwards.
 double epsilon_at(const AgentConfig& config, int episode);
+// The decay length epsilon_at uses: agent.epsilon_decay_episodes, capped at
+// max(1, floor(agent.epsilon_decay_max_fraction x agent.train_episodes)) when the fraction > 0.
+int epsilon_decay_length(const AgentConfig& config);
 
 // Masked argmax of the network's Q(s, .) over the valid joint actions, for one state.
 // Owns its single-column buffers; no allocation per call.
@@ -129,22 +132,6 @@ class DqnAgent {
   std::vector<int> valid_;  // scratch for exploration
   std::int64_t env_steps_ = 0;
   std::int64_t updates_ = 0;
-};
-
-// A stored network acting greedily on Q (Alg. 1, step 3) as an env::Policy.
-class QPolicy : public env::Policy {
- public:
-  QPolicy(Mlp net, std::string name);
-  int select_action(const env::State& state) override;
-  std::string name() const override { return name_; }
-  const Mlp& network() const { return net_; }
-
- private:
-  Mlp net_;
-  std::string name_;
-  GreedyActor actor_;
-  std::vector<float> obs_;
-  std::vector<std::uint8_t> mask_;
 };
 
 }  // namespace uavnav::rl
