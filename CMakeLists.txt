@@ -12,15 +12,8 @@ endif()
 option(UAVNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(UAVNAV_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(UAVNAV_WITH_MPI "Use MPI for cluster runs when it is found" ON)
-
-# No -march=native and no -ffast-math: results must be byte-identical across machines.
-add_compile_options(-Wall -Wextra -Wpedantic)
-if(UAVNAV_SANITIZE)
-  # -O1: cheaper to compile than -O3 on a 2-core CI machine; fast enough to run the suite.
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
-endif()
+option(UAVNAV_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(BUILD_TESTING "Build the test suite" ON)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
@@ -31,30 +24,76 @@ if(UAVNAV_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 
-# The simulator and agents: one library that the command, tests and benchmarks link.
-file(GLOB_RECURSE UAVNAV_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-add_library(uavnav_lib STATIC ${UAVNAV_SOURCES})
+# Flags every uavnav target gets, through a target rather than global add_compile_options.
+# No -march=native and no -ffast-math: results must be byte-identical across machines.
+add_library(uavnav_build_flags INTERFACE)
+target_compile_options(uavnav_build_flags INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${UAVNAV_WERROR}>:-Werror>)
+if(UAVNAV_SANITIZE)
+  # -O1: cheaper to compile than -O3 on a 2-core CI machine; fast enough to run the suite.
+  target_compile_options(uavnav_build_flags INTERFACE -O1 -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(uavnav_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One static library per layer, each linking only the layers below it (docs/architecture.md):
+#   core <- channel, energy, scenario <- env <- rl <- experiments <- the command.
+# tests/layers_test.cpp checks that no source includes a layer above its own.
+function(uavnav_layer name)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(uavnav_${name} STATIC ${sources})
+  add_library(uavnav::${name} ALIAS uavnav_${name})
+  target_include_directories(uavnav_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(uavnav_${name} PRIVATE uavnav_build_flags)
+endfunction()
+
+uavnav_layer(core)
+target_link_libraries(uavnav_core PUBLIC nlohmann_json::nlohmann_json
+                                  PRIVATE tomlplusplus::tomlplusplus)
+# The version is typed once, in project() above.
+target_compile_definitions(uavnav_core PUBLIC UAVNAV_VERSION="${PROJECT_VERSION}")
+
+uavnav_layer(channel)
+target_link_libraries(uavnav_channel PUBLIC uavnav_core)
+uavnav_layer(energy)
+target_link_libraries(uavnav_energy PUBLIC uavnav_core)
+uavnav_layer(scenario)
+target_link_libraries(uavnav_scenario PUBLIC uavnav_core)
+uavnav_layer(env)
+target_link_libraries(uavnav_env PUBLIC uavnav_scenario PRIVATE uavnav_channel uavnav_energy)
+
+uavnav_layer(rl)
+# Public: rl's headers hold Eigen matrices (the networks and the replay memory).
+target_link_libraries(uavnav_rl PUBLIC uavnav_env Eigen3::Eigen)
+target_compile_definitions(uavnav_rl PUBLIC EIGEN_MPL2_ONLY)
 # Its vector kernels must give the bits of its scalar one: no fused multiply-add.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/rl/simd_kernels.cpp PROPERTIES
                             COMPILE_OPTIONS -ffp-contract=off)
-target_include_directories(uavnav_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(uavnav_lib PUBLIC tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-                                        Eigen3::Eigen Threads::Threads)
-# The version is typed once, in project() above.
-target_compile_definitions(uavnav_lib PUBLIC EIGEN_MPL2_ONLY UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             UAVNAV_VERSION="${PROJECT_VERSION}")
+
+uavnav_layer(experiments)
+target_link_libraries(uavnav_experiments PUBLIC uavnav_rl
+                      PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_compile_definitions(uavnav_experiments PRIVATE UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(MPI_CXX_FOUND)
-  target_link_libraries(uavnav_lib PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(uavnav_lib PUBLIC UAVNAV_HAVE_MPI=1)
+  target_link_libraries(uavnav_experiments PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(uavnav_experiments PRIVATE UAVNAV_HAVE_MPI=1)
 endif()
+
+# Everything, for the command, the tests and the benchmarks.
+add_library(uavnav_lib INTERFACE)
+add_library(uavnav::uavnav ALIAS uavnav_lib)
+target_link_libraries(uavnav_lib INTERFACE uavnav_experiments uavnav_rl uavnav_env
+                      uavnav_scenario uavnav_channel uavnav_energy uavnav_core uavnav_build_flags)
 
 file(GLOB UAVNAV_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(uavnav ${UAVNAV_APP_SOURCES})
 target_link_libraries(uavnav PRIVATE uavnav_lib CLI11::CLI11)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 if(UAVNAV_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

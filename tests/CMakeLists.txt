@@ -9,6 +9,7 @@ target_link_libraries(uavnav_tests PRIVATE uavnav_lib GTest::gtest_main)
 target_include_directories(uavnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(uavnav_tests PRIVATE
   UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>"
+  UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   UAVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(uavnav_tests uavnav)
 gtest_discover_tests(uavnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
