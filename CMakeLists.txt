@@ -43,16 +43,21 @@ function(uavnav_layer name)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
   add_library(uavnav_${name} STATIC ${sources})
   add_library(uavnav::${name} ALIAS uavnav_${name})
-  target_include_directories(uavnav_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include
-                                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(uavnav_${name} PRIVATE uavnav_build_flags)
+  set_target_properties(uavnav_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(uavnav_${name} PUBLIC
+                             $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                             $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+                             $<INSTALL_INTERFACE:include>
+                             PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(uavnav_${name} PRIVATE $<BUILD_INTERFACE:uavnav_build_flags>)
 endfunction()
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/include/uavnav/core/version.hpp
+               @ONLY)
 
 uavnav_layer(core)
 target_link_libraries(uavnav_core PUBLIC nlohmann_json::nlohmann_json
                                   PRIVATE tomlplusplus::tomlplusplus)
-# The version is typed once, in project() above.
-target_compile_definitions(uavnav_core PUBLIC UAVNAV_VERSION="${PROJECT_VERSION}")
 
 uavnav_layer(channel)
 target_link_libraries(uavnav_channel PUBLIC uavnav_core)
@@ -83,12 +88,37 @@ endif()
 # Everything, for the command, the tests and the benchmarks.
 add_library(uavnav_lib INTERFACE)
 add_library(uavnav::uavnav ALIAS uavnav_lib)
+set_target_properties(uavnav_lib PROPERTIES EXPORT_NAME uavnav)
 target_link_libraries(uavnav_lib INTERFACE uavnav_experiments uavnav_rl uavnav_env
-                      uavnav_scenario uavnav_channel uavnav_energy uavnav_core uavnav_build_flags)
+                      uavnav_scenario uavnav_channel uavnav_energy uavnav_core
+                      $<BUILD_INTERFACE:uavnav_build_flags>)
 
 file(GLOB UAVNAV_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(uavnav ${UAVNAV_APP_SOURCES})
 target_link_libraries(uavnav PRIVATE uavnav_lib CLI11::CLI11)
+
+# Install: the libraries and headers as a CMake package (find_package(uavnav)), the command,
+# and its data (experiment files, plotting script) in share/uavnav, where the command finds
+# them relative to itself, so that the installed tree can be moved.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS uavnav_core uavnav_channel uavnav_energy uavnav_scenario uavnav_env uavnav_rl
+                uavnav_experiments uavnav_lib
+        EXPORT uavnavTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS uavnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/uavnav DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/generated/include/uavnav/core/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/uavnav/core)
+install(DIRECTORY configs/experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/uavnav/configs)
+install(PROGRAMS scripts/plot_results.py DESTINATION ${CMAKE_INSTALL_DATADIR}/uavnav/scripts)
+install(EXPORT uavnavTargets NAMESPACE uavnav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/uavnav)
+configure_package_config_file(cmake/uavnavConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/uavnavConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/uavnav)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/uavnavConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/uavnavConfig.cmake ${PROJECT_BINARY_DIR}/uavnavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/uavnav)
 
 if(BUILD_TESTING)
   enable_testing()

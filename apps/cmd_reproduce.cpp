@@ -24,6 +24,9 @@ void add_common(CLI::App* cmd, experiments::ReproduceOptions& o) {
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--jobs,-j", o.jobs, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
+  cmd->add_option("--data-dir", o.data_dir,
+                  "Where configs/experiments and scripts/plot_results.py are (default: "
+                  "UAVNAV_DATA_DIR, else the install's share/uavnav, else the source tree)");
   add_seed_option(cmd, o.seed,
                   "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)");
   cmd->add_flag("--quick", o.quick, "Small budget, for trying it out (minutes)");

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/version.hpp"
 #include "uavnav/experiments/job_runner.hpp"
 
 namespace {

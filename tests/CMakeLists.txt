@@ -22,3 +22,14 @@ if(UAVNAV_LONG_TEST_SOURCES)
   target_compile_definitions(uavnav_long_tests PRIVATE UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>")
   gtest_discover_tests(uavnav_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 3600)
 endif()
+
+# The CMake package and the relocatable program (tests/package/). Not under sanitizers: the
+# consumer would need the sanitizer runtime that the installed libraries were built with.
+if(NOT UAVNAV_SANITIZE)
+  add_test(NAME Package.InstallMoveFindPackageAndReproduce
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
+  set_tests_properties(Package.InstallMoveFindPackageAndReproduce PROPERTIES TIMEOUT 600)
+endif()

@@ -14,6 +14,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/core/version.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/metrics.hpp"
 

@@ -197,12 +197,10 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
   const int n = static_cast<int>(jobs.size());
   std::vector<nlohmann::json> results(n);
   std::vector<char> finished(n, 0);
-  int already = 0;
   for (int i = 0; i < n; ++i) {
     if (load_finished(result_path(options, jobs[i]), jobs[i], &results[i],
                       i % mpi.size == mpi.rank)) {
       finished[i] = 1;
-      ++already;
     }
   }
   // This rank's share: a fixed round-robin over all jobs, so every rank agrees without talk.
@@ -245,18 +243,23 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
 
   int failed_total = static_cast<int>(failures.size());
   int ran_total = static_cast<int>(todo.size());
+  // Counted over this rank's share only: another rank may write a job file while this one
+  // is still scanning, and that job is the other rank's to count.
+  int skipped_total = static_cast<int>(mine.size() - todo.size());
 #ifdef UAVNAV_HAVE_MPI
   if (mpi.active) {
     int local = failed_total;
     MPI_Allreduce(&local, &failed_total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
     local = ran_total;  // the final line counts every rank's jobs
     MPI_Allreduce(&local, &ran_total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    local = skipped_total;
+    MPI_Allreduce(&local, &skipped_total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
     if (failed_total == 0) gather_on_root(results, mine, mpi);
   }
 #endif
   if (report != nullptr) {
     report->total = n;
-    report->skipped = already;
+    report->skipped = skipped_total;
     report->ran = ran_total;
     report->threads = threads;
     report->failed = failed_total;

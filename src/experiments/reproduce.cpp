@@ -257,12 +257,26 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
 
 }  // namespace
 
-std::string default_experiments_dir() {
+std::string data_dir() {
+  if (const char* env = std::getenv("UAVNAV_DATA_DIR"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "uavnav";
+    if (fs::is_directory(installed / "configs" / "experiments", ec)) return installed.string();
+  }
 #ifdef UAVNAV_SOURCE_DIR
-  return (fs::path(UAVNAV_SOURCE_DIR) / "configs" / "experiments").string();
+  return UAVNAV_SOURCE_DIR;
 #else
-  return "configs/experiments";
+  return ".";
 #endif
+}
+
+std::string default_experiments_dir(const std::string& data_dir_override) {
+  const std::string root = data_dir_override.empty() ? data_dir() : data_dir_override;
+  return (fs::path(root) / "configs" / "experiments").string();
 }
 
 std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
@@ -304,8 +318,9 @@ std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector
 
 int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   if (options.out_dir.empty()) throw ConfigError("--out is required (the output directory)");
-  const std::string dir =
-      options.experiments_dir.empty() ? default_experiments_dir() : options.experiments_dir;
+  const std::string dir = options.experiments_dir.empty()
+                              ? default_experiments_dir(options.data_dir)
+                              : options.experiments_dir;
   std::vector<ExperimentSpec> specs;
   if (!options.experiment_files.empty()) {
     for (const auto& f : options.experiment_files) specs.push_back(load_experiment(f));
@@ -486,12 +501,9 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   std::string figures_line = (out / "figures").string();
   int status = 0;
   if (options.plot) {
-#ifdef UAVNAV_SOURCE_DIR
-    const std::string script =
-        (fs::path(UAVNAV_SOURCE_DIR) / "scripts" / "plot_results.py").string();
-#else
-    const std::string script = "scripts/plot_results.py";
-#endif
+    const std::string script = (fs::path(options.data_dir.empty() ? data_dir() : options.data_dir) /
+                                "scripts" / "plot_results.py")
+                                   .string();
     // The first interpreter that has matplotlib: the user's python3, then Debian's, which
     // scripts/bootstrap.sh provides with python3-matplotlib.
     std::string python;

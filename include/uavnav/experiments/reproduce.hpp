@@ -24,7 +24,8 @@ namespace uavnav::experiments {
 struct ReproduceOptions {
   std::vector<std::string> experiments{"all"};  // names, or "all"
   std::vector<std::string> experiment_files;    // explicit files (sweep --config)
-  std::string experiments_dir;                  // default: <source>/configs/experiments
+  std::string experiments_dir;                  // default: <data dir>/configs/experiments
+  std::string data_dir;                         // default: data_dir() (configs/, scripts/)
   std::string out_dir;
   // Base seed: the seeds of a point are seed, seed + 1, ... Seeds 1-6 tuned the agents'
   // defaults (docs/agents.md), so the reproduction starts above them.
@@ -63,7 +64,12 @@ inline constexpr int kPlotFailedStatus = 3;
 // kPlotFailedStatus. Only MPI rank 0 writes the aggregated outputs.
 int reproduce(const ReproduceOptions& options, const JobFunction& job_fn);
 
-// The default experiments directory (configs/experiments of the source tree).
-std::string default_experiments_dir();
+// Where the shipped experiment files (configs/experiments/) and the plotting script
+// (scripts/plot_results.py) are, so that an installed, moved program finds them: the
+// environment variable UAVNAV_DATA_DIR when set; else <executable>/../share/uavnav when it
+// holds configs/experiments (an install); else the source tree the program was built from.
+std::string data_dir();
+// <data dir>/configs/experiments.
+std::string default_experiments_dir(const std::string& data_dir_override = "");
 
 }  // namespace uavnav::experiments
