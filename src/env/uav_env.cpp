@@ -495,27 +495,45 @@ double UavState::mean_normalised_aoi() const {
   return sum / ep.num_device_points;
 }
 
+// What one slot's phases add up (apply_action).
+struct UavState::SlotTotals {
+  unsigned active = 0;  // bit u: UAV u had charge at the start of the slot
+  bool trajectory = false;
+  bool emptied = false;
+  bool any_alive = false;
+  double propulsion_j = 0.0;
+  double backhaul_j = 0.0;
+  double uplink_bits = 0.0;
+  double delivered_bits = 0.0;
+  int served = 0;
+  int successful = 0;
+};
+
 double UavState::apply_action(int joint_action) {
   if (!is_legal(joint_action))
     throw std::invalid_argument(terminal_ ? "apply_action: terminal state"
                                           : "apply_action: illegal joint action " +
                                                 std::to_string(joint_action));
+  ++t_;
+  record_.slot = t_;
+  SlotTotals totals;
+  fly(&game_->action_digit_[joint_action * game_->num_uavs_], totals);  // 1, eqs. (9)-(11)
+  generate_data();                                                      // 2
+  uplink(totals);                                                       // 3, eqs. (1)-(5)
+  backhaul(totals);                                                     // 4, eqs. (6)-(8)
+  drain_batteries(totals);
+  return score(totals);  // 5, eqs. (12)-(19)
+}
+
+// 1. Flight to the new points, eqs. (9)-(11). UAVs with an empty battery do nothing.
+void UavState::fly(const int* digit, SlotTotals& totals) {
   const UavGame& g = *game_;
-  const Episode& ep = *episode_;
-  const Config& cfg = g.config_;
-  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  const int U = g.num_uavs_;
   const int M = g.moves_per_uav_;
   const int num_classes = static_cast<int>(g.speed_class_mps_.size());
-  const int* digit = &g.action_digit_[joint_action * U];
   StepRecord& r = record_;
-  ++t_;
-  const int t = t_;
-  r.slot = t;
-
-  // 1. Flight to the new points, eqs. (9)-(11). UAVs with an empty battery do nothing.
-  unsigned active = 0;  // bit u: UAV u had charge at the start of the slot
+  unsigned active = 0;
   bool trajectory = false;
-  double prop_total_j = 0.0;
   for (int u = 0; u < U; ++u) {
     r.uav_propulsion_energy_j[u] = r.uav_backhaul_energy_j[u] = 0.0;
     r.uav_uplink_bits[u] = r.uav_delivered_bits[u] = 0.0;
@@ -526,7 +544,7 @@ double UavState::apply_action(int joint_action) {
     const int cls = g.move_speed_id_[from * M + digit[u]];
     const double e_j = g.flight_energy_j_[uav_speed_class_[u] * num_classes + cls];
     r.uav_propulsion_energy_j[u] = e_j;
-    prop_total_j += e_j;
+    totals.propulsion_j += e_j;
     uav_speed_class_[u] = cls;
     uav_point_[u] = to;
     // (15), second part: entering a point another UAV visited earlier (b excepted).
@@ -545,16 +563,33 @@ double UavState::apply_action(int joint_action) {
     visitors_[p] |= 1u << u;
     if (owner_[p] < 0) owner_[p] = u;  // simultaneous arrivals: the lowest index owns it
   }
+  totals.active = active;
+  totals.trajectory = trajectory;
+}
 
-  // 2. Data generation into the finite device buffers.
+// 2. Data generation into the finite device buffers.
+void UavState::generate_data() {
+  const Config& cfg = game_->config_;
   const double gen_bits = cfg.data.device_rate_bps * cfg.scenario.slot_s;
   const double cap_bits = cfg.data.device_buffer_bits;
   double* buf = buffer_bits_.data();
+  const int I = episode_->num_devices;
   for (int i = 0; i < I; ++i) buf[i] = std::min(buf[i] + gen_bits, cap_bits);
+}
 
-  // 3. Uplink at the new positions, eqs. (1)-(5). Association (channel::associate_max_sinr):
-  // among the active UAVs within coverage, the one with the highest received power (= the
-  // interference-free SINR, the noise being common); ties to the lowest UAV index.
+// 3. Uplink at the new positions, eqs. (1)-(5).
+void UavState::uplink(SlotTotals& totals) {
+  const UavGame& g = *game_;
+  const Episode& ep = *episode_;
+  const Config& cfg = g.config_;
+  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  const unsigned active = totals.active;
+  const int t = t_;
+  StepRecord& r = record_;
+  double* buf = buffer_bits_.data();
+  // Association (channel::associate_max_sinr): among the active UAVs within coverage, the one
+  // with the highest received power (= the interference-free SINR, the noise being common);
+  // ties to the lowest UAV index.
   const double* gain = ep.gain_w.data();
   const std::uint8_t* in_cov = ep.in_coverage.data();
   int* served = served_scratch_.data();
@@ -581,8 +616,6 @@ double UavState::apply_action(int joint_action) {
   }
   const double noise_w = channel::dbm_to_w(cfg.uplink.noise_dbm);
   const double threshold = channel::db_to_ratio(cfg.uplink.sinr_threshold_db);
-  double uplink_total = 0.0;
-  int served_total = 0, successful = 0;
   for (int u = 0; u < U; ++u) {
     const int n_u = served_count_[u];
     if (n_u == 0) continue;
@@ -607,21 +640,26 @@ double UavState::apply_action(int joint_action) {
       if (!(bits > 0.0)) continue;
       buf[i] -= bits;
       bits_u += bits;
-      ++successful;
+      ++totals.successful;
       // Generate-at-will: a packet from the device's point, stamped with this slot.
       carried_stamp_[u * P + ep.device_point[i]] = t;
     }
-    served_total += n_u;
+    totals.served += n_u;
     r.uav_uplink_bits[u] = bits_u;
     carried_bits_[u] += bits_u;
-    uplink_total += bits_u;
+    totals.uplink_bits += bits_u;
   }
+}
 
-  // 4. Backhaul, eqs. (6)-(8): a UAV within range of b delivers what it carries.
+// 4. Backhaul, eqs. (6)-(8): a UAV within range of b delivers what it carries.
+void UavState::backhaul(SlotTotals& totals) {
+  const UavGame& g = *game_;
+  const Config& cfg = g.config_;
+  const int U = g.num_uavs_, P = g.num_points_;
+  StepRecord& r = record_;
   const double bh_tx_w = channel::dbm_to_w(cfg.backhaul.tx_power_dbm);
-  double delivered_total = 0.0, backhaul_total_j = 0.0;
   for (int u = 0; u < U; ++u) {
-    if (!(active >> u & 1u) || !(carried_bits_[u] > 0.0)) continue;
+    if (!(totals.active >> u & 1u) || !(carried_bits_[u] > 0.0)) continue;
     const double capacity_bps = g.backhaul_capacity_bps_[uav_point_[u] * U + u];
     if (!(capacity_bps > 0.0)) continue;
     const double bits = std::min(carried_bits_[u], capacity_bps * cfg.scenario.slot_s);
@@ -630,8 +668,8 @@ double UavState::apply_action(int joint_action) {
     if (carried_bits_[u] < 1e-9 * bits) carried_bits_[u] = 0.0;
     r.uav_delivered_bits[u] = bits;
     r.uav_backhaul_energy_j[u] = e_j;
-    delivered_total += bits;
-    backhaul_total_j += e_j;
+    totals.delivered_bits += bits;
+    totals.backhaul_j += e_j;
     // The freshest packets go first: every held stamp reaches b.
     int* stamps = &carried_stamp_[u * P];
     for (int q = 0; q < P; ++q) {
@@ -639,22 +677,31 @@ double UavState::apply_action(int joint_action) {
       stamps[q] = -1;
     }
   }
+}
 
-  // Batteries: propulsion + backhaul energy of the slot.
-  bool emptied = false;
-  bool any_alive = false;
-  for (int u = 0; u < U; ++u) {
-    if (!(active >> u & 1u)) continue;
+// Batteries: minus the slot's propulsion and backhaul energy; an emptied one is grounded.
+void UavState::drain_batteries(SlotTotals& totals) {
+  const StepRecord& r = record_;
+  for (int u = 0; u < game_->num_uavs_; ++u) {
+    if (!(totals.active >> u & 1u)) continue;
     battery_j_[u] -= r.uav_propulsion_energy_j[u] + r.uav_backhaul_energy_j[u];
     if (battery_j_[u] <= 0.0) {
       battery_j_[u] = 0.0;
-      emptied = true;
+      totals.emptied = true;
     } else {
-      any_alive = true;
+      totals.any_alive = true;
     }
   }
+}
 
-  // 5. AoI at b, eqs. (13)-(14), over points with devices (b excluded).
+// 5. AoI at b (eqs. 13-14), EE (eq. 12), constraints (15)-(18), reward (eq. 19); the step
+// record and the running sums.
+double UavState::score(const SlotTotals& totals) {
+  const Episode& ep = *episode_;
+  const Config& cfg = game_->config_;
+  const int P = game_->num_points_;
+  const int t = t_;
+  StepRecord& r = record_;
   double aoi_sum = 0.0;
   const double inv_ref = 1.0 / cfg.mdp.aoi_ref_slots;
   for (int p = 0; p < P; ++p) {
@@ -666,15 +713,17 @@ double UavState::apply_action(int joint_action) {
   const double mean_aoi = ep.num_device_points > 0 ? aoi_sum / ep.num_device_points : 0.0;
 
   // eq. (12): (uplink + delivered bits) / (propulsion + backhaul energy) of the slot.
-  const double energy_j = prop_total_j + backhaul_total_j;
+  const double uplink_total = totals.uplink_bits, delivered_total = totals.delivered_bits;
+  const double energy_j = totals.propulsion_j + totals.backhaul_j;
   const double ee = energy_j > 0.0 ? (uplink_total + delivered_total) / energy_j : 0.0;
   const double nee = std::min(1.0, ee / ep.ee_ref_bit_per_j);
-  const bool energy_violated = nee < cfg.mdp.ee_threshold || emptied;  // (17)
-  const bool aoi_violated = mean_aoi > cfg.mdp.aoi_threshold;          // (18)
+  const bool trajectory = totals.trajectory;
+  const bool energy_violated = nee < cfg.mdp.ee_threshold || totals.emptied;  // (17)
+  const bool aoi_violated = mean_aoi > cfg.mdp.aoi_threshold;                 // (18)
   const double alpha1 = cfg.mdp.alpha1;
   // eq. (19).
   double reward = (trajectory || energy_violated) ? -alpha1 : aoi_violated ? 0.0 : alpha1 * nee;
-  terminal_ = t >= cfg.scenario.horizon_slots || !any_alive;
+  terminal_ = t >= cfg.scenario.horizon_slots || !totals.any_alive;
   const int uncovered = uncovered_points();
   if (terminal_) reward -= alpha1 * cfg.mdp.coverage_penalty_per_point * uncovered;  // (16)
 
@@ -682,15 +731,15 @@ double UavState::apply_action(int joint_action) {
   r.coverage_violated = terminal_ && uncovered > 0;
   r.energy_violated = energy_violated;
   r.aoi_violated = aoi_violated;
-  r.battery_emptied = emptied;
+  r.battery_emptied = totals.emptied;
   r.final_slot = terminal_;
   r.uncovered_points = uncovered;
-  r.served_devices = served_total;
-  r.successful_uplinks = successful;
+  r.served_devices = totals.served;
+  r.successful_uplinks = totals.successful;
   r.uplink_bits = uplink_total;
   r.delivered_bits = delivered_total;
-  r.propulsion_energy_j = prop_total_j;
-  r.backhaul_energy_j = backhaul_total_j;
+  r.propulsion_energy_j = totals.propulsion_j;
+  r.backhaul_energy_j = totals.backhaul_j;
   r.energy_j = energy_j;
   r.ee_bit_per_j = ee;
   r.normalised_ee = nee;
@@ -705,7 +754,7 @@ double UavState::apply_action(int joint_action) {
   sum_uplink_bits_ += uplink_total;
   sum_delivered_bits_ += delivered_total;
   sum_energy_j_ += energy_j;
-  sum_successful_uplinks_ += successful;
+  sum_successful_uplinks_ += totals.successful;
   n_trajectory_ += trajectory;
   n_energy_ += energy_violated;
   n_aoi_ += aoi_violated;

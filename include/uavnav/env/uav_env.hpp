@@ -171,6 +171,14 @@ class UavState final : public State {
   friend class UavGame;
   struct Episode;  // immutable per-episode data, shared by clones
   void reset_from(std::shared_ptr<const Episode> episode);
+  // The phases of apply_action, in order (docs/model.md, "One slot").
+  struct SlotTotals;
+  void fly(const int* moves, SlotTotals& totals);
+  void generate_data();
+  void uplink(SlotTotals& totals);
+  void backhaul(SlotTotals& totals);
+  void drain_batteries(SlotTotals& totals);
+  double score(const SlotTotals& totals);
 
   const UavGame* game_;
   std::shared_ptr<const Episode> episode_;
