@@ -31,8 +31,11 @@ target_compile_options(uavnav_build_flags INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${UAVNAV_WERROR}>:-Werror>)
 if(UAVNAV_SANITIZE)
   # -O1: cheaper to compile than -O3 on a 2-core CI machine; fast enough to run the suite.
+  # -Wmaybe-uninitialized: GCC's analysis gives false positives under -fsanitize (std::regex,
+  # std::function internals), so with UAVNAV_WERROR it would fail on library code we do not own.
   target_compile_options(uavnav_build_flags INTERFACE -O1 -fsanitize=address,undefined
-                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all
+                         -Wno-maybe-uninitialized)
   target_link_options(uavnav_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -20,6 +20,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/format.hpp"
 
 static_assert(TOML_EXCEPTIONS, "config_io.cpp expects toml++ to report errors by exception");
 
@@ -248,9 +249,7 @@ bool is_section(std::string_view name) {
 std::string shortest(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  std::string s(buf, result.ptr);
+  std::string s = shortest_double(v);
   // "2e+09" -> "2e9": the same value, easier to read (TOML accepts both).
   const std::size_t e = s.find('e');
   if (e != std::string::npos) {

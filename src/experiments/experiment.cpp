@@ -12,6 +12,7 @@
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/core/version.hpp"
@@ -151,11 +152,7 @@ bool is_learning_algorithm(const std::string& algorithm) {
   return algorithm == "dqn-replay" || algorithm == "dqn";
 }
 
-std::string format_axis_value(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
+std::string format_axis_value(double value) { return shortest_double(value); }
 
 namespace {
 

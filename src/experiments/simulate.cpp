@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "uavnav/core/error.hpp"
+#include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
@@ -85,11 +86,7 @@ std::string playthrough_text(const Config& config, const std::string& policy_spe
                     ", |U| = " + std::to_string(game.num_uavs()) + "\n" +
                     "episode,slot,action,obs_fnv,reward,normalised_ee,mean_aoi,uplink_bits,"
                     "delivered_bits,energy_j,violations_15_16_17_18\n";
-  const auto exact = [](double v) {
-    char buffer[64];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
-  };
+  const auto exact = [](double v) { return shortest_double(v); };
   std::vector<float> obs(static_cast<std::size_t>(game.observation_size()));
   for (int k = 0; k < episodes; ++k) {
     const std::uint64_t episode_seed =
