@@ -74,16 +74,18 @@ int associate_max_sinr(std::span<const double> sinr_by_uav,
     fail_argument("eligible.size()", static_cast<double>(eligible.size()),
                   "equal to sinr_by_uav.size()");
   }
-  int best = -1;
   for (std::size_t k = 0; k < sinr_by_uav.size(); ++k) {
     if (eligible[k] == 0) continue;
-    if (std::isnan(sinr_by_uav[k])) fail_argument("sinr_by_uav[k]", sinr_by_uav[k], "a number");
-    // Strict > keeps the lowest index on ties.
-    if (best < 0 || sinr_by_uav[k] > sinr_by_uav[static_cast<std::size_t>(best)]) {
-      best = static_cast<int>(k);
+    if (!(sinr_by_uav[k] >= 0.0)) {
+      fail_argument("sinr_by_uav[k]", sinr_by_uav[k], "a number >= 0 (a linear SINR)");
     }
   }
-  return best;
+  const int n = static_cast<int>(sinr_by_uav.size());
+  const auto sinr_of = [&](int v) { return eligible[v] != 0 ? sinr_by_uav[v] : -1.0; };
+  for (int u = 0; u < n; ++u) {
+    if (eligible[u] != 0 && wins_max_sinr(u, n, sinr_of)) return u;
+  }
+  return -1;
 }
 
 UplinkBudget uplink_budget(double height_m, double ground_distance_m, const UplinkConfig& uplink,

@@ -587,17 +587,13 @@ void UavState::uplink(SlotTotals& totals) {
   const int t = t_;
   StepRecord& r = record_;
   double* buf = buffer_bits_.data();
-  // Association (channel::associate_max_sinr): among the active UAVs within coverage, the one
-  // with the highest received power (= the interference-free SINR, the noise being common);
-  // ties to the lowest UAV index.
+  // Association (channel::wins_max_sinr): among the active UAVs within coverage, the one with
+  // the highest received power (= the interference-free SINR, the noise being common); ties
+  // to the lowest UAV index.
   const double* gain = ep.gain_w.data();
   const std::uint8_t* in_cov = ep.in_coverage.data();
   int* served = served_scratch_.data();
   const int stride = served_capacity_;
-  std::array<double, kMaxUavs> power_by_uav{};
-  std::array<std::uint8_t, kMaxUavs> eligible{};
-  const std::span<const double> powers(power_by_uav.data(), static_cast<std::size_t>(U));
-  const std::span<const std::uint8_t> candidates(eligible.data(), static_cast<std::size_t>(U));
   for (int u = 0; u < U; ++u) {
     served_count_[u] = 0;
     if (!(active >> u & 1u)) continue;
@@ -605,12 +601,13 @@ void UavState::uplink(SlotTotals& totals) {
     int count = 0;
     for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
       const int i = ep.cov_devices[c];
-      for (int v = 0; v < U; ++v) {
+      const auto power_of = [&](int v) {
         const int pv = uav_point_[v];
-        eligible[v] = (active >> v & 1u) && in_cov[pv * I + i] ? 1 : 0;
-        power_by_uav[v] = eligible[v] ? gain[static_cast<size_t>(pv * U + v) * I + i] : 0.0;
-      }
-      if (channel::associate_max_sinr(powers, candidates) == u) served[u * stride + count++] = i;
+        return (active >> v & 1u) && in_cov[pv * I + i]
+                   ? gain[static_cast<size_t>(pv * U + v) * I + i]
+                   : -1.0;
+      };
+      if (channel::wins_max_sinr(u, U, power_of)) served[u * stride + count++] = i;
     }
     served_count_[u] = count;
   }

@@ -252,6 +252,29 @@ TEST(AirToGround, AssociationRejectsMismatchedSizes) {
   EXPECT_THROW(associate_max_sinr(s, std::vector<std::uint8_t>{1}), std::invalid_argument);
 }
 
+// The one-candidate rule the environment calls: u wins unless an eligible UAV (SINR >= 0) has
+// a higher SINR or an equal one at a lower index; ineligible UAVs are negative.
+TEST(AirToGround, WinsMaxSinrTable) {
+  struct Case {
+    std::vector<double> sinr;  // negative: not eligible
+    int u;
+    bool wins;
+  };
+  const Case cases[] = {
+      {{3.0, 9.0, 7.0}, 1, true},   {{3.0, 9.0, 7.0}, 2, false},
+      {{3.0, -1.0, 7.0}, 2, true},  {{5.0, 5.0, 2.0}, 0, true},
+      {{5.0, 5.0, 2.0}, 1, false},  {{-1.0, 5.0, 5.0}, 1, true},
+      {{-1.0, 5.0, 5.0}, 2, false}, {{0.0, 0.0}, 0, true},
+      {{-1.0, 4.0}, 0, false},      {{4.0}, 0, true},
+  };
+  for (const Case& c : cases) {
+    const auto sinr_of = [&](int v) { return c.sinr[static_cast<std::size_t>(v)]; };
+    EXPECT_EQ(wins_max_sinr(c.u, static_cast<int>(c.sinr.size()), sinr_of), c.wins) << c.u;
+  }
+  EXPECT_THROW(associate_max_sinr(std::vector<double>{-2.0}, std::vector<std::uint8_t>{1}),
+               std::invalid_argument);
+}
+
 TEST(AirToGround, InvalidInputsThrowNamingTheParameter) {
   const UplinkConfig uplink;
   EXPECT_NE(InvalidArgumentMessage([] { elevation_angle_deg(-1.0, 10.0); }).find("height_m"),

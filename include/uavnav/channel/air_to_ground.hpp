@@ -30,8 +30,26 @@ double sinr(double signal_w, double interference_w, double noise_w);
 double uplink_rate_bps(double sinr_linear, double subchannel_bandwidth_hz,
                        double sinr_threshold_linear);
 
+// The max-SINR association rule (Sec. III) for one candidate: true when UAV u wins among the
+// eligible UAVs 0..num_uavs-1, i.e. no eligible v has a higher SINR, nor an equal one with
+// v < u (ties go to the lowest index). sinr_of(v) is v's SINR, or a negative value when v is
+// not eligible (out of coverage, inactive). Inline with an early exit: the environment calls
+// it for every covered device in every slot.
+template <typename SinrOf>
+bool wins_max_sinr(int u, int num_uavs, SinrOf&& sinr_of) {
+  const double s = sinr_of(u);
+  if (!(s >= 0.0)) return false;
+  for (int v = 0; v < num_uavs; ++v) {
+    if (v == u) continue;
+    const double sv = sinr_of(v);
+    if (sv > s || (sv == s && v < u)) return false;
+  }
+  return true;
+}
+
 // Max-SINR association (Sec. III): index of the largest sinr among candidates with
 // eligible[k] != 0 (within coverage); -1 when none is eligible. Ties go to the lowest index.
+// The same rule as wins_max_sinr, for a whole vector.
 int associate_max_sinr(std::span<const double> sinr_by_uav, std::span<const std::uint8_t> eligible);
 
 // Interference-free link budget, for `uavnav link --kind uplink`.
