@@ -10,6 +10,7 @@
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
 
 namespace {
@@ -106,6 +107,18 @@ void BM_EnvGreedyDecision(benchmark::State& bench) {
   bench.SetItemsProcessed(bench.iterations());
 }
 BENCHMARK(BM_EnvGreedyDecision);
+
+// The greedy baseline itself (env::GreedyPolicy, ties by EE): the safe action set, a
+// copy_from and a step per candidate, the tie rule.
+void BM_GreedyPolicyDecision(benchmark::State& bench) {
+  const UavGame game(Config{}, 1);
+  auto s = game.new_state(std::uint64_t{1});
+  uavnav::env::GreedyPolicy greedy;
+  greedy.begin_episode(1);
+  for (auto _ : bench) benchmark::DoNotOptimize(greedy.select_action(*s));
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK(BM_GreedyPolicyDecision);
 
 void BM_EnvObservation(benchmark::State& bench) {
   const UavGame game(Config{}, 1);
