@@ -74,21 +74,15 @@ int GreedyPolicy::select_action(const State& state) {
   if (!scratch_ || &scratch_->game() != &uav->game()) {
     scratch_ = std::make_unique<UavState>(uav->game());
   }
-  // The agents' action set A_{s_t} (Sec. V-A): the valid joint actions that keep (15), or
-  // every valid one when none does.
+  // The agents' action set A_{s_t} (Sec. V-A).
   mask_.resize(static_cast<std::size_t>(state.num_distinct_actions()));
-  state.legal_actions_mask(mask_);
-  bool any_safe = false;
-  for (std::size_t a = 0; a < mask_.size(); ++a) {
-    if (mask_[a] != 0 && uav->would_violate_trajectory(static_cast<int>(a))) mask_[a] = 2;
-    any_safe = any_safe || mask_[a] == 1;
-  }
+  uav->safe_actions_mask(mask_);
   const int uncovered_before = options_.coverage_shaping ? uav->uncovered_points() : 0;
   int best_action = -1;
   double best_reward = 0.0, best_ee = 0.0, best_aoi = 0.0;
   std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
   for (std::size_t a = 0; a < mask_.size(); ++a) {
-    if (mask_[a] == 0 || (any_safe && mask_[a] == 2)) continue;
+    if (mask_[a] == 0) continue;
     scratch_->copy_from(*uav);
     double reward = scratch_->apply_action(static_cast<int>(a));
     if (options_.coverage_shaping) {

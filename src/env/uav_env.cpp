@@ -465,6 +465,17 @@ bool UavState::is_legal(int joint_action) const {
   return true;
 }
 
+void UavState::safe_actions_mask(std::span<std::uint8_t> mask) const {
+  legal_actions_mask(mask);
+  bool any = false;
+  for (std::size_t a = 0; a < mask.size(); ++a) {
+    if (mask[a] != 0 && would_violate_trajectory(static_cast<int>(a))) mask[a] = 2;
+    any = any || mask[a] == 1;
+  }
+  // Keep the moves that respect (15); when none does, every legal move.
+  for (auto& m : mask) m = any ? (m == 1 ? 1 : 0) : (m != 0 ? 1 : 0);
+}
+
 bool UavState::would_violate_trajectory(int joint_action) const {
   if (!is_legal(joint_action)) throw std::invalid_argument("would_violate_trajectory: illegal");
   const UavGame& g = *game_;

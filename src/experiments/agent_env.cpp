@@ -89,15 +89,11 @@ void agent_observation(const env::UavState& state, Features features, std::span<
 }
 
 void agent_action_mask(const env::UavState& state, ActionSet set, std::span<std::uint8_t> mask) {
-  state.legal_actions_mask(mask);
-  if (set == ActionSet::kValid) return;
-  bool any = false;
-  for (std::size_t a = 0; a < mask.size(); ++a) {
-    if (mask[a] != 0 && state.would_violate_trajectory(static_cast<int>(a))) mask[a] = 2;
-    any = any || mask[a] == 1;
+  if (set == ActionSet::kValid) {
+    state.legal_actions_mask(mask);
+  } else {
+    state.safe_actions_mask(mask);
   }
-  // Keep the moves that respect (15); when none does, every valid move.
-  for (auto& m : mask) m = any ? (m == 1 ? 1 : 0) : (m != 0 ? 1 : 0);
 }
 
 AgentState::AgentState(std::unique_ptr<env::UavState> base, AgentView view)

@@ -155,6 +155,10 @@ class UavState final : public State {
   int uncovered_points() const;
   // Would this (legal) joint action violate (15)? Does not change the state.
   bool would_violate_trajectory(int joint_action) const;
+  // The action set A_{s_t} of Sec. V-A: the legal joint actions that keep (15), or every legal
+  // one when none does (1 = in the set). What the agents (agent.action_set = "safe") and the
+  // greedy baselines choose from.
+  void safe_actions_mask(std::span<std::uint8_t> mask) const;
   double device_buffer_bits(int device) const { return buffer_bits_[device]; }
   double carried_bits(int u) const { return carried_bits_[u]; }
   // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
