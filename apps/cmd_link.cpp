@@ -34,7 +34,7 @@ std::string format_value(double value) {
 constexpr double kMaxDistanceM = 1e7;
 constexpr double kMaxDbm = 300.0;
 
-void require_finite(const std::string& option, double value, double max_abs = 1e6) {
+void require_finite(const std::string& option, double value, double max_abs) {
   if (!std::isfinite(value) || std::abs(value) > max_abs) {
     bad_option(
         option, format_value(value),
