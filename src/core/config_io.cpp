@@ -93,6 +93,8 @@ constexpr Section kSections[] = {
     {"mdp", "constraints, normalisation and reward (Sec. V)"},
     {"agent", "DQN network and training (Sec. VI)"},
     {"baseline", "policies without learning: greedy (Sec. VI), patrol"},
+    {"planner", "the rollout planner, a reference policy (docs/planner.md)"},
+    {"oracle", "the hindsight oracle, an exact bound on small instances (docs/planner.md)"},
 };
 
 // The key string and the accessor come from one spelling, so they cannot disagree.
@@ -224,6 +226,19 @@ const std::vector<Entry>& entries() {
        "lower index), random (seeded), first (lowest joint-action index, the pre-0.2 rule)"},
       {UAVNAV_KEY(baseline, patrol_dwell_slots), closed(1, 1000),
        "slots the patrol stays at each of its target points (arrival slot included)"},
+      // planner
+      {UAVNAV_KEY(planner, base_policy),
+       {"greedy-shaped", "greedy"},
+       "policy that finishes each rollout (and ranks the candidates)"},
+      {UAVNAV_KEY(planner, candidates), closed(0, 4096),
+       "joint actions rolled out per decision, the base policy's best first; 0 = every "
+       "action of the agents' set"},
+      {UAVNAV_KEY(planner, depth_slots), closed(0, 100000),
+       "slots simulated per rollout; 0 = to the end of the episode (then the planner never "
+       "scores below its base policy)"},
+      // oracle
+      {UAVNAV_KEY(oracle, max_nodes), closed(1e3, 1e12),
+       "search nodes the oracle may expand before it stops without a proof (an error)"},
   };
   return kEntries;
 }

@@ -153,6 +153,8 @@ void UavGame::init_tables() {
       flight_energy_j_[prev * num_classes + c] = f.energy_j;
       flight_speed_mps_[prev * num_classes + c] = f.speed_mps;
     }
+  min_flight_energy_j_ = *std::min_element(flight_energy_j_.begin(), flight_energy_j_.end());
+  max_flight_energy_j_ = *std::max_element(flight_energy_j_.begin(), flight_energy_j_.end());
   // eqs. (6)-(7): backhaul capacity of UAV u at point p.
   const auto& bh = config_.backhaul;
   const double bh_tx_w = channel::dbm_to_w(bh.tx_power_dbm);
@@ -430,6 +432,17 @@ double UavState::uav_speed_mps(int u) const { return game_->speed_class_mps_[uav
 int UavState::num_moves(int u) const {
   return uav_alive(u) ? game_->graph_.degree(uav_point_[u]) + 1 : 1;
 }
+
+int UavState::num_devices() const { return episode_->num_devices; }
+
+std::span<const int> UavState::devices_in_coverage(int p) const {
+  const Episode& ep = *episode_;
+  return std::span<const int>(ep.cov_devices)
+      .subspan(static_cast<std::size_t>(ep.cov_start[p]),
+               static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
+}
+
+double UavState::ee_ref_bit_per_j() const { return episode_->ee_ref_bit_per_j; }
 
 int UavState::uncovered_points() const {
   int n = 0;

@@ -114,6 +114,8 @@ std::string join(const std::vector<std::string>& items) {
 std::vector<std::string> known_algorithms() {
   std::vector<std::string> names = {"dqn-replay", "dqn"};
   for (const auto& b : env::baseline_policy_names()) names.push_back(b);
+  names.push_back("planner");
+  names.push_back("oracle");
   return names;
 }
 
@@ -375,10 +377,16 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
   std::vector<JobSpec> jobs;
   for (double value : spec.values) {
     const Config config = point_config(spec, value, extra_overrides);
-    const std::string config_text = config_to_toml(config);
-    Config baseline_config = config;
-    baseline_config.agent = AgentConfig{};
-    const std::string baseline_config_text = config_to_toml(baseline_config);
+    // A job's key covers the sections its algorithm reads: an agent ignores [planner], a
+    // baseline [agent] too, the planner [agent].
+    Config reads = config;
+    reads.planner = PlannerConfig{};
+    reads.oracle = OracleConfig{};
+    const std::string agent_config_text = config_to_toml(reads);
+    reads.agent = AgentConfig{};
+    const std::string baseline_config_text = config_to_toml(reads);
+    reads.planner = config.planner;
+    const std::string planner_config_text = config_to_toml(reads);
     for (const auto& algorithm : spec.algorithms) {
       for (int s = 0; s < seeds; ++s) {
         JobSpec job;
@@ -391,7 +399,9 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity =
-            (is_learning_algorithm(algorithm) ? config_text : baseline_config_text) +
+            (is_learning_algorithm(algorithm) ? agent_config_text
+             : algorithm == "planner" || algorithm == "oracle" ? planner_config_text
+                                                              : baseline_config_text) +
             "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +
             "\nseed=" + std::to_string(job.seed) + "\ntrain=" + std::to_string(job.train_episodes) +
             "\ntest=" + std::to_string(job.test_episodes) +

@@ -1,5 +1,6 @@
 #include "uavnav/experiments/simulate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,8 @@
 #include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/env/baselines.hpp"
+#include "uavnav/env/oracle.hpp"
+#include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/train.hpp"
 
@@ -57,6 +60,18 @@ std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& epi
 std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game) {
   // A trained model: a directory written by `uavnav train`, or its model.uavnav.
   if (is_model_spec(spec)) return load_model_policy(spec, game);
+  if (spec == "planner") return env::make_planner(game);
+  if (spec == "oracle") {
+    env::check_oracle_instance(game.config());
+    return std::make_unique<env::OraclePolicy>();
+  }
+  const auto& names = env::baseline_policy_names();
+  if (std::find(names.begin(), names.end(), spec) == names.end()) {
+    std::string allowed;
+    for (const auto& name : names) allowed += name + ", ";
+    throw ConfigError("policy '" + spec + "' is unknown; allowed: " + allowed +
+                      "planner, oracle, or a model directory written by `uavnav train`");
+  }
   return env::make_baseline_policy(spec, game);
 }
 

@@ -102,6 +102,18 @@ struct BaselineConfig {
   int patrol_dwell_slots = 3;           // slots the patrol stays at each target
 };
 
+// The rollout planner (docs/planner.md): a reference policy that searches the simulator.
+struct PlannerConfig {
+  std::string base_policy = "greedy-shaped";  // rollout policy: "greedy-shaped" or "greedy"
+  int candidates = 16;    // joint actions rolled out per decision (the base's best); 0 = all
+  int depth_slots = 0;    // slots per rollout; 0 = to the end of the episode
+};
+
+// The hindsight oracle (docs/planner.md): exact optimum of a small determinised episode.
+struct OracleConfig {
+  double max_nodes = 2e8;  // search nodes before the oracle gives up (unproven = error)
+};
+
 // Limits that several layers check: defined once here.
 inline constexpr int kMaxJointActions = 4096;  // (max_degree + 1)^num_uavs: Q-network outputs
 
@@ -117,6 +129,8 @@ struct Config {
   MdpConfig mdp;
   AgentConfig agent;
   BaselineConfig baseline;
+  PlannerConfig planner;
+  OracleConfig oracle;
 };
 
 }  // namespace uavnav

@@ -95,6 +95,14 @@ class UavGame final : public Game {
   // the per-scenario table (cubic interpolation on a 0.5 m grid, relative error < 1e-8;
   // exact channel:: evaluation beyond the table). What the environment uses.
   double uplink_gain_w(int u, double ground_m) const;
+  // eq. (7) capacity of UAV u's backhaul at `point` (0 beyond backhaul.range_m).
+  double backhaul_capacity_bps(int point, int u) const {
+    return backhaul_capacity_bps_[point * num_uavs_ + u];
+  }
+  // Smallest and largest propulsion energy of one UAV in one slot, over every speed
+  // transition of the flight table (eqs. 9-11): bounds for search (env/oracle.hpp).
+  double min_slot_flight_energy_j() const { return min_flight_energy_j_; }
+  double max_slot_flight_energy_j() const { return max_flight_energy_j_; }
 
  private:
   friend class UavState;
@@ -116,6 +124,7 @@ class UavGame final : public Game {
   std::vector<double> speed_class_mps_;        // speed of each class
   std::vector<double> flight_energy_j_;        // [prev_class * num_classes + class]
   std::vector<double> flight_speed_mps_;       // speed after that transition
+  double min_flight_energy_j_ = 0.0, max_flight_energy_j_ = 0.0;  // over flight_energy_j_
   std::vector<double> backhaul_capacity_bps_;  // [point * num_uavs + u], eq. (7)
   std::vector<int> action_digit_;              // [joint * num_uavs + u] -> move of UAV u
   static constexpr double kGainStepM = 0.5;    // grid of the uplink gain table
@@ -160,6 +169,12 @@ class UavState final : public State {
   // greedy baselines choose from.
   void safe_actions_mask(std::span<std::uint8_t> mask) const;
   double device_buffer_bits(int device) const { return buffer_bits_[device]; }
+  int num_devices() const;
+  // Devices within coverage of point p (horizontal distance <= coverage_radius_m): the only
+  // ones a UAV at p can serve.
+  std::span<const int> devices_in_coverage(int p) const;
+  // The EE that normalises this episode's reward (eq. 19), bit/J.
+  double ee_ref_bit_per_j() const;
   double carried_bits(int u) const { return carried_bits_[u]; }
   // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
   int carried_stamp(int u, int p) const { return carried_stamp_[u * game_->num_points_ + p]; }

@@ -83,8 +83,9 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
 // The jobs of the given experiments, deduplicated by key, in a canonical order.
 // base_seed is the user's seed; seed s of every point is base_seed + s (the seed that
 // `uavnav train --seed` takes), so all algorithms at a point share graphs and test episodes
-// (a paired comparison). A job of a policy without learning ignores the [agent] section, so
-// its key does not either (one greedy job serves every gamma of Table II).
+// (a paired comparison). A job's key covers only the sections its algorithm reads: a policy
+// without learning ignores [agent] (one greedy job serves every gamma of Table II), and only
+// the planner reads [planner].
 std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides);

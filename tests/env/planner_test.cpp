@@ -1,0 +1,137 @@
+#include "uavnav/env/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/core/random.hpp"
+#include "uavnav/env/baselines.hpp"
+#include "uavnav/env/uav_env.hpp"
+
+namespace uavnav::env {
+namespace {
+
+struct Played {
+  double return_ = 0.0;
+  std::vector<int> actions;
+};
+
+Played play(const UavGame& game, Policy& policy, std::uint64_t episode_seed) {
+  Played out;
+  auto state = game.new_state(episode_seed);
+  policy.begin_episode(episode_seed);
+  while (!state->is_terminal()) {
+    const int a = policy.select_action(*state);
+    EXPECT_TRUE(state->is_legal(a));
+    out.actions.push_back(a);
+    out.return_ += state->apply_action(a);
+  }
+  return out;
+}
+
+Config sized(int points, int horizon) {
+  Config config;
+  config.scenario.num_points = points;
+  config.scenario.horizon_slots = horizon;
+  return config;
+}
+
+// Fortified rollout (docs/planner.md): at full depth, the planner's return is at least its
+// base policy's on every episode, because its first plan is the base policy's own trajectory
+// and a plan is only replaced by a better one.
+TEST(RolloutPlanner, NeverScoresBelowItsBasePolicyAtFullDepth) {
+  int strictly_better = 0, episodes = 0;
+  for (const bool shaped : {true, false}) {
+    for (const int points : {6, 10, 14}) {
+      const UavGame game(sized(points, 30), 7);
+      PlannerOptions options;
+      options.base.coverage_shaping = shaped;
+      options.candidates = 4;
+      RolloutPlanner planner(options);
+      GreedyPolicy base(options.base);
+      for (std::uint64_t e = 0; e < 4; ++e) {
+        const std::uint64_t seed = derive_seed(11, Stream::kTestEpisode, e);
+        const Played p = play(game, planner, seed);
+        const Played b = play(game, base, seed);
+        EXPECT_GE(p.return_, b.return_) << "points " << points << " episode " << e;
+        strictly_better += p.return_ > b.return_ + 1e-9;
+        ++episodes;
+      }
+    }
+  }
+  // The search must matter: on most of these episodes it finds a better trajectory.
+  EXPECT_GE(strictly_better, episodes / 2);
+}
+
+// With one candidate the only rollout is the base policy's choice followed by the base
+// policy: the planner plays exactly the base policy's trajectory.
+TEST(RolloutPlanner, OneCandidateIsTheBasePolicy) {
+  const UavGame game(sized(10, 40), 3);
+  PlannerOptions options;
+  options.candidates = 1;
+  RolloutPlanner planner(options);
+  GreedyPolicy base(options.base);
+  for (std::uint64_t e = 0; e < 3; ++e) {
+    const std::uint64_t seed = derive_seed(5, Stream::kTestEpisode, e);
+    EXPECT_EQ(play(game, planner, seed).actions, play(game, base, seed).actions);
+  }
+}
+
+// The dynamics after reset are deterministic, so at full depth the return the planner expects
+// at its first decision is a lower bound of what it then scores (it only ever switches to a
+// better plan), and its plan's value never drops from slot to slot.
+TEST(RolloutPlanner, PlannedReturnIsAchievedAndNeverDrops) {
+  const UavGame game(sized(14, 60), 1);
+  RolloutPlanner planner(PlannerOptions{});
+  auto state = game.new_state(derive_seed(1, Stream::kTestEpisode, 0));
+  planner.begin_episode(1);
+  double earned = 0.0, first_plan = 0.0, previous_total = -1e300;
+  while (!state->is_terminal()) {
+    const int a = planner.select_action(*state);
+    if (state->time_slot() == 0) first_plan = planner.last_planned_return();
+    const double total = earned + planner.last_planned_return();
+    EXPECT_GE(total, previous_total - 1e-9) << "slot " << state->time_slot();
+    previous_total = total;
+    earned += state->apply_action(a);
+  }
+  EXPECT_GE(earned, first_plan - 1e-9);
+  EXPECT_NEAR(earned, previous_total, 1e-9);
+}
+
+TEST(RolloutPlanner, IsDeterministicAndDepthAndCandidatesAreBudgets) {
+  const UavGame game(sized(8, 30), 2);
+  PlannerOptions options;
+  options.depth_slots = 5;
+  options.candidates = 3;
+  RolloutPlanner a(options), b(options);
+  const std::uint64_t seed = derive_seed(2, Stream::kTestEpisode, 0);
+  EXPECT_EQ(play(game, a, seed).actions, play(game, b, seed).actions);
+  auto state = game.new_state(seed);
+  a.begin_episode(seed);
+  a.select_action(*state);
+  EXPECT_LE(a.last_rollouts(), 3);
+  EXPECT_GE(a.last_rollouts(), 1);
+}
+
+TEST(RolloutPlanner, ConfigNamesTheBadBasePolicy) {
+  Config config;
+  config.planner.base_policy = "patrol";
+  try {
+    (void)planner_options(config);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.base_policy = 'patrol'"), std::string::npos);
+  }
+  config.planner.base_policy = "greedy";
+  config.planner.candidates = 0;
+  const PlannerOptions options = planner_options(config);
+  EXPECT_FALSE(options.base.coverage_shaping);
+  EXPECT_EQ(options.candidates, 0);
+}
+
+}  // namespace
+}  // namespace uavnav::env
