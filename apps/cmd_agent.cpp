@@ -47,6 +47,7 @@ struct EvaluateArgs {
   int episodes = 100;
   std::uint64_t seed = 1;
   bool json = false;
+  std::string gap = "none";
 };
 
 }  // namespace
@@ -85,8 +86,10 @@ void register_agent_commands(CLI::App& app) {
       ->capture_default_str();
   add_seed_option(evaluate, e->seed, "test seed (test episodes are disjoint from training)");
   evaluate->add_flag("--json", e->json, "print JSON instead of a table");
+  add_gap_option(evaluate, e->gap);
   evaluate->callback([e] {
-    const experiments::EvaluateReport r = experiments::evaluate(e->model, e->episodes, e->seed);
+    const experiments::EvaluateReport r = experiments::evaluate(
+        e->model, e->episodes, e->seed, experiments::parse_gap_references(e->gap));
     std::cout << (e->json ? experiments::evaluate_report_json(r)
                           : experiments::evaluate_report_table(r));
   });

@@ -19,6 +19,7 @@ struct SimulateArgs {
   std::uint64_t seed = 1;
   bool json = false;
   bool playthrough = false;
+  std::string gap = "none";
   ConfigOptions config;
 };
 
@@ -28,8 +29,8 @@ void run_simulate(const SimulateArgs& args) {
     std::cout << experiments::playthrough_text(config, args.policy, args.episodes, args.seed);
     return;
   }
-  const experiments::SimulateReport report =
-      experiments::simulate(config, args.policy, args.episodes, args.seed);
+  const experiments::SimulateReport report = experiments::simulate(
+      config, args.policy, args.episodes, args.seed, experiments::parse_gap_references(args.gap));
   std::cout << (args.json ? experiments::simulate_report_json(report)
                           : experiments::simulate_report_table(report));
 }
@@ -41,9 +42,9 @@ void register_simulate_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run a policy over test episodes; print each metric's mean and 95% CI");
   cmd->add_option("--policy", args->policy,
-                  "greedy | greedy-shaped | patrol | random-safe | random | stay, or a model "
-                  "directory from "
-                  "`uavnav train` (use the seed and config it was trained with)")
+                  "greedy | greedy-shaped | patrol | random-safe | random | stay | planner | "
+                  "oracle, or a model directory from `uavnav train` (use the seed and config it "
+                  "was trained with)")
       ->required();
   cmd->add_option("--points", args->points, "|P|: overrides scenario.num_points")
       ->check(CLI::Range(2, 1000));
@@ -52,6 +53,7 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   add_seed_option(cmd, args->seed, "run seed (graph and test episodes derive from it)");
   cmd->add_flag("--json", args->json, "print JSON instead of a table");
+  add_gap_option(cmd, args->gap);
   cmd->add_flag("--playthrough", args->playthrough,
                 "print every slot (action, observation hash, reward, metrics) as CSV instead");
   add_config_options(cmd, args->config);

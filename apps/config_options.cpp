@@ -28,6 +28,15 @@ void add_config_options(CLI::App* command, ConfigOptions& options) {
       ->allow_extra_args(false);
 }
 
+CLI::Option* add_gap_option(CLI::App* command, std::string& gap) {
+  return command
+      ->add_option("--gap", gap,
+                   "also run the planner and/or the oracle on the same test episodes and print "
+                   "the paired gap to each: none | planner | oracle | planner,oracle "
+                   "(docs/planner.md)")
+      ->capture_default_str();
+}
+
 CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help) {
   const CLI::Validator digits(
       [](std::string& text) -> std::string {

@@ -29,4 +29,7 @@ void add_config_options(CLI::App* command, ConfigOptions& options);
 // "2^64" and more, "1e26", "" and anything else with exit status 2.
 CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help);
 
+// `--gap none|planner|oracle|planner,oracle` (experiments::parse_gap_references checks it).
+CLI::Option* add_gap_option(CLI::App* command, std::string& gap);
+
 }  // namespace uavnav::cli

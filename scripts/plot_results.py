@@ -29,6 +29,9 @@ STYLE = {
     "random-safe": dict(color="tab:brown", marker="x", linestyle=":", label="Random (safe)"),
     "random": dict(color="tab:gray", marker="x", linestyle=":", label="Random"),
     "stay": dict(color="tab:purple", marker="+", linestyle=":", label="Stay"),
+    # References (docs/planner.md): what a search over the simulator reaches.
+    "planner": dict(color="black", marker="*", linestyle="-.", label="Rollout planner (reference)"),
+    "oracle": dict(color="0.3", marker="P", linestyle="-.", label="Hindsight oracle (bound)"),
 }
 
 # No creation dates or software versions in the files: identical runs give identical bytes.

@@ -154,6 +154,10 @@ bool is_learning_algorithm(const std::string& algorithm) {
   return algorithm == "dqn-replay" || algorithm == "dqn";
 }
 
+bool is_reference_algorithm(const std::string& algorithm) {
+  return algorithm == "planner" || algorithm == "oracle";
+}
+
 std::string format_axis_value(double value) { return shortest_double(value); }
 
 namespace {
@@ -400,8 +404,8 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity =
             (is_learning_algorithm(algorithm) ? agent_config_text
-             : algorithm == "planner" || algorithm == "oracle" ? planner_config_text
-                                                              : baseline_config_text) +
+             : is_reference_algorithm(algorithm) ? planner_config_text
+                                                 : baseline_config_text) +
             "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +
             "\nseed=" + std::to_string(job.seed) + "\ntrain=" + std::to_string(job.train_episodes) +
             "\ntest=" + std::to_string(job.test_episodes) +

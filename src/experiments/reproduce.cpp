@@ -76,7 +76,7 @@ std::string strongest_baseline(const ExperimentSpec& spec, const std::vector<Job
   double best_mean = 0.0;
   const double sign = lower_is_better(metric) ? -1.0 : 1.0;
   for (const auto& a : spec.algorithms) {
-    if (is_learning_algorithm(a)) continue;
+    if (is_learning_algorithm(a) || is_reference_algorithm(a)) continue;
     const MeanCi m = mean_ci95(seed_values(spec, jobs, results, value_index, a, metric));
     if (m.n == 0) continue;
     if (best.empty() || sign * m.mean > sign * best_mean) {
@@ -180,7 +180,9 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
     for (const auto& a : spec.algorithms) {
       if (is_learning_algorithm(a)) agents.push_back(a);
     }
-    const bool any_baseline = agents.size() < spec.algorithms.size();
+    std::vector<std::string> references, others;
+    for (const auto& a : spec.algorithms) (is_reference_algorithm(a) ? references : others).push_back(a);
+    const bool any_baseline = agents.size() + references.size() < spec.algorithms.size();
     if (!agents.empty() && any_baseline) {
       md << "| " << cell(spec.axis_label) << " | strongest baseline |";
       for (const auto& a : agents) md << " " << a << " vs it (paired, ± 95% CI) |";
@@ -198,6 +200,26 @@ std::string report_section(const ExperimentSpec& spec, const std::vector<JobSpec
           const PairedGap gap = paired_gap(metric, seed_values(spec, jobs, results, v, a, metric),
                                            seed_values(spec, jobs, results, v, best, metric));
           md << " " << gap_text(gap) << ": " << comparison_word(judge(gap.gap)) << " |";
+        }
+        md << "\n";
+      }
+      md << "\n";
+    }
+    // Every other algorithm against each reference: how far from what a search reaches.
+    for (const auto& reference : references) {
+      md << "Gap to the " << reference << " (a reference, docs/planner.md): paired over seeds, "
+         << "± 95% CI, negative = below it.\n\n| " << cell(spec.axis_label) << " |";
+      for (const auto& a : others) md << " " << a << " vs " << reference << " |";
+      md << "\n|---|";
+      for (std::size_t k = 0; k < others.size(); ++k) md << "---|";
+      md << "\n";
+      for (std::size_t v = 0; v < spec.values.size(); ++v) {
+        md << "| " << format_axis_value(spec.values[v]) << " |";
+        const auto ref_values = seed_values(spec, jobs, results, v, reference, metric);
+        for (const auto& a : others) {
+          const PairedGap gap =
+              paired_gap(metric, seed_values(spec, jobs, results, v, a, metric), ref_values);
+          md << " " << gap_text(gap) << " |";
         }
         md << "\n";
       }

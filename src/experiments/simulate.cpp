@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/train.hpp"
+#include "uavnav/experiments/verdict.hpp"
 
 namespace uavnav::experiments {
 
@@ -75,11 +77,64 @@ std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::Uav
   return env::make_baseline_policy(spec, game);
 }
 
+std::vector<std::string> parse_gap_references(const std::string& list) {
+  std::vector<std::string> out;
+  if (list == "none" || list.empty()) return out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string item = list.substr(start, comma - start);
+    if (item != "planner" && item != "oracle") {
+      throw ConfigError("--gap '" + list.substr(0, 100) + "': '" + item.substr(0, 40) +
+                        "' is not a reference; allowed: none, planner, oracle, planner,oracle");
+    }
+    if (std::find(out.begin(), out.end(), item) == out.end()) out.push_back(item);
+    start = comma + 1;
+  }
+  return out;
+}
+
+std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
+                                         const std::vector<env::EpisodeMetrics>& policy_episodes,
+                                         const std::vector<std::string>& references,
+                                         std::uint64_t seed) {
+  std::vector<ReferenceGap> out;
+  const std::size_t n = policy_episodes.size();
+  std::vector<double> policy_reward(n), policy_ee(n), ref_reward(n), ref_ee(n), gaps(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    policy_reward[k] = policy_episodes[k].cumulative_reward;
+    policy_ee[k] = policy_episodes[k].mean_energy_efficiency_bit_per_j;
+  }
+  for (const std::string& reference : references) {
+    const std::unique_ptr<env::Policy> policy = make_policy(reference, game);
+    const auto episodes = run_episodes(game, *policy, static_cast<int>(n), seed);
+    for (std::size_t k = 0; k < n; ++k) {
+      ref_reward[k] = episodes[k].cumulative_reward;
+      ref_ee[k] = episodes[k].mean_energy_efficiency_bit_per_j;
+    }
+    ReferenceGap gap;
+    gap.reference = reference;
+    gap.reference_reward = mean_ci95(ref_reward);
+    gap.reference_ee = mean_ci95(ref_ee);
+    for (std::size_t k = 0; k < n; ++k) gaps[k] = policy_reward[k] - ref_reward[k];
+    gap.reward_gap = mean_ci95(gaps);
+    const double scale = std::abs(gap.reference_reward.mean);
+    for (std::size_t k = 0; k < n; ++k) gaps[k] *= scale > 0.0 ? 100.0 / scale : 0.0;
+    gap.reward_gap_percent = mean_ci95(gaps);
+    const PairedGap ee = paired_gap("mean_ee_bit_per_j", policy_ee, ref_ee);
+    gap.ee_gap_percent = ee.gap;
+    gap.ee_reference_near_zero = ee.kind != GapKind::kRelativePercent;
+    out.push_back(gap);
+  }
+  return out;
+}
+
 SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
-                        std::uint64_t seed) {
+                        std::uint64_t seed, const std::vector<std::string>& gap_references) {
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
   const env::UavGame game(config, seed);
   const std::unique_ptr<env::Policy> policy = make_policy(policy_spec, game);
+  for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
   SimulateReport report;
   report.policy = policy_spec;
   report.seed = seed;
@@ -87,7 +142,9 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
   report.num_points = game.num_points();
   report.num_uavs = game.num_uavs();
   report.horizon_slots = game.horizon_slots();
-  report.metrics = summarise(run_episodes(game, *policy, episodes, seed, Stream::kTestEpisode));
+  const auto played = run_episodes(game, *policy, episodes, seed, Stream::kTestEpisode);
+  report.metrics = summarise(played);
+  report.gaps = reference_gaps(game, played, gap_references, seed);
   return report;
 }
 
@@ -140,6 +197,22 @@ std::string simulate_report_json(const SimulateReport& report) {
     metrics[m.name] = {{"mean", m.value.mean}, {"ci95", m.value.ci95_half_width}, {"n", m.value.n}};
   }
   j["metrics"] = std::move(metrics);
+  if (!report.gaps.empty()) {
+    const auto ci = [](const MeanCi& v) {
+      return nlohmann::ordered_json{{"mean", v.mean}, {"ci95", v.ci95_half_width}, {"n", v.n}};
+    };
+    nlohmann::ordered_json gaps = nlohmann::ordered_json::object();
+    for (const ReferenceGap& g : report.gaps) {
+      gaps[g.reference] = {
+          {"reference_cumulative_reward", ci(g.reference_reward)},
+          {"reference_mean_ee_bit_per_j", ci(g.reference_ee)},
+          {"cumulative_reward_gap", ci(g.reward_gap)},
+          {"cumulative_reward_gap_percent", ci(g.reward_gap_percent)},
+          {g.ee_reference_near_zero ? "mean_ee_bit_per_j_gap" : "mean_ee_bit_per_j_gap_percent",
+           ci(g.ee_gap_percent)}};
+    }
+    j["gaps"] = std::move(gaps);
+  }
   return j.dump(2) + "\n";
 }
 
@@ -157,6 +230,21 @@ std::string simulate_report_table(const SimulateReport& report) {
     const MetricSummary& m = report.metrics[k];
     std::snprintf(line, sizeof line, "%-22s %14.6g %12.4g  %s\n", m.name.c_str(), m.value.mean,
                   m.value.ci95_half_width, k < infos.size() ? infos[k].description : "");
+    out << line;
+  }
+  for (const ReferenceGap& g : report.gaps) {
+    out << "gap to the " << g.reference << " (same episodes, paired, policy minus " << g.reference
+        << "; 95% CI):\n";
+    std::snprintf(line, sizeof line,
+                  "  cumulative_reward  %+.4g +/- %.3g  (%+.1f%% +/- %.1f%% of the %s's %.4g)\n",
+                  g.reward_gap.mean, g.reward_gap.ci95_half_width, g.reward_gap_percent.mean,
+                  g.reward_gap_percent.ci95_half_width, g.reference.c_str(),
+                  g.reference_reward.mean);
+    out << line;
+    const char* unit = g.ee_reference_near_zero ? " bit/J" : "%";
+    std::snprintf(line, sizeof line, "  mean_ee_bit_per_j  %+.4g%s +/- %.3g%s  (the %s's %.4g)\n",
+                  g.ee_gap_percent.mean, unit, g.ee_gap_percent.ci95_half_width, unit,
+                  g.reference.c_str(), g.reference_ee.mean);
     out << line;
   }
   return out.str();

@@ -360,7 +360,8 @@ TrainResult train(const TrainOptions& o) {
   return result;
 }
 
-EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed) {
+EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
+                        const std::vector<std::string>& gap_references) {
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
   const std::string path = model_file_path(model_dir);
   rl::LoadedModel model = rl::load_model(path);
@@ -372,6 +373,7 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.algo = model.meta.algo;
   out.train_seed = model.meta.seed;
   out.train_episodes = model.meta.episodes;
+  for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
   ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo);
   SimulateReport& r = out.report;
   r.policy = out.algo;
@@ -380,7 +382,9 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   r.num_points = game.num_points();
   r.num_uavs = game.num_uavs();
   r.horizon_slots = game.horizon_slots();
-  r.metrics = summarise(run_episodes(game, policy, episodes, seed, Stream::kTestEpisode));
+  const auto played = run_episodes(game, policy, episodes, seed, Stream::kTestEpisode);
+  r.metrics = summarise(played);
+  r.gaps = reference_gaps(game, played, gap_references, seed);
   return out;
 }
 

@@ -356,7 +356,7 @@ TEST(Hardening, MinorPromises) {
       run("sweep --no-plot --jobs 4096 --config " + tiny_sweep() + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_FALSE(fs::exists(out / "jobs" / "x.json.tmp.99999.0"));
-  EXPECT_NE(r.output.find("12 jobs, up to 12 thread(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("16 jobs, up to 16 thread(s)"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("4096 thread"), std::string::npos) << r.output;
 }
 

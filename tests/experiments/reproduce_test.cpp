@@ -68,14 +68,16 @@ TEST(Reproduce, SameOutputsForOneAndTwoThreads) {
   // baseline at each point.
   const std::string report = read_file((one / "report.md").string());
   EXPECT_NE(report.find("strongest baseline"), std::string::npos);
+  EXPECT_NE(report.find("Gap to the planner"), std::string::npos);
+  EXPECT_NE(report.find("greedy vs planner"), std::string::npos);
   EXPECT_NE(report.find("Verdict: **"), std::string::npos);
   EXPECT_EQ(report.find("not supported"), std::string::npos);
   EXPECT_EQ(report.find("same direction"), std::string::npos);
-  // 2 points x 3 algorithms x 2 seeds.
+  // 2 points x 4 algorithms x 2 seeds.
   int job_files = 0;
   for (const auto& e : fs::directory_iterator(one / "jobs"))
     job_files += e.path().extension() == ".json";
-  EXPECT_EQ(job_files, 12);
+  EXPECT_EQ(job_files, 16);
 }
 
 TEST(Reproduce, InterruptedRunResumesToTheSameOutputs) {
@@ -112,7 +114,7 @@ TEST(Reproduce, MpiTwoRanksGiveTheThreadedResult) {
   ASSERT_EQ(r.status, 0) << r.output;
   expect_same_outputs(threaded, mpi);
   // The final line counts the jobs of every rank, not only rank 0's.
-  EXPECT_NE(r.output.find("12 jobs (0 already finished, 12 run)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("16 jobs (0 already finished, 16 run)"), std::string::npos) << r.output;
 }
 
 TEST(Reproduce, BadInputIsRefusedWithStatus2) {

@@ -62,6 +62,9 @@ std::vector<ExperimentSpec> load_experiments(const std::string& dir);
 
 // dqn-replay and dqn train; every other algorithm is a policy without learning.
 bool is_learning_algorithm(const std::string& algorithm);
+// planner and oracle are references (docs/planner.md), not baselines: the report measures
+// every other algorithm's gap to them and never picks them as the strongest baseline.
+bool is_reference_algorithm(const std::string& algorithm);
 
 struct JobSpec {
   std::string key;          // stable id: hash of everything that determines the result

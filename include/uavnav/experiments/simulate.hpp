@@ -36,6 +36,28 @@ std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& epi
 // ConfigError naming what is allowed.
 std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game);
 
+// A policy's paired gap to a reference policy (planner or oracle, docs/planner.md) on the
+// same test episodes (`--gap`): per episode, the policy's value minus the reference's.
+struct ReferenceGap {
+  std::string reference;       // "planner" or "oracle"
+  MeanCi reference_reward;     // the reference's cumulative reward (eq. 19)
+  MeanCi reference_ee;         // its mean EE (eq. 12), bit/J
+  MeanCi reward_gap;           // cumulative reward, policy minus reference
+  MeanCi reward_gap_percent;   // the same, in percent of |the reference's mean return|
+  MeanCi ee_gap_percent;       // mean EE, policy minus reference, percent of the reference's
+  bool ee_reference_near_zero = false;  // then ee_gap_percent holds the absolute gap, bit/J
+};
+
+// "none", or a comma list of "planner" and "oracle"; ConfigError naming `--gap` otherwise.
+std::vector<std::string> parse_gap_references(const std::string& list);
+
+// Runs each reference on the episodes `policy_episodes` were played on (same game, seed and
+// stream) and pairs them. The oracle refuses instances beyond its limits (ConfigError).
+std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
+                                         const std::vector<env::EpisodeMetrics>& policy_episodes,
+                                         const std::vector<std::string>& references,
+                                         std::uint64_t seed);
+
 // What `uavnav simulate` reports.
 struct SimulateReport {
   std::string policy;
@@ -45,12 +67,13 @@ struct SimulateReport {
   int num_uavs = 0;
   int horizon_slots = 0;
   std::vector<MetricSummary> metrics;
+  std::vector<ReferenceGap> gaps;  // one per --gap reference
 };
 
 // `uavnav simulate`: the scenario of UavGame(config, seed) (its graph comes from the
 // Stream::kGraph stream of seed), `episodes` test episodes (Stream::kTestEpisode), summarised.
 SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
-                        std::uint64_t seed);
+                        std::uint64_t seed, const std::vector<std::string>& gap_references = {});
 
 // `uavnav simulate --playthrough`: the same episodes slot by slot, as CSV text with exact
 // numbers (shortest round-trip form), for golden tests (tests/golden/): per slot the joint

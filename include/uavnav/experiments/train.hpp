@@ -104,7 +104,8 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
 
 // `uavnav evaluate`: the model's own scenario (its config and training seed's graph), test
 // episodes derive_seed(seed, Stream::kTestEpisode, k), disjoint from training's
-// Stream::kTrainEpisode ones. report.seed is the test seed.
+// Stream::kTrainEpisode ones. report.seed is the test seed; report.gaps pairs the model with
+// each of gap_references (simulate.hpp) on the same episodes.
 struct EvaluateReport {
   SimulateReport report;
   std::string model;  // the model file
@@ -112,7 +113,8 @@ struct EvaluateReport {
   std::uint64_t train_seed = 0;
   std::int64_t train_episodes = 0;
 };
-EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed);
+EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
+                        const std::vector<std::string>& gap_references = {});
 std::string evaluate_report_json(const EvaluateReport& report);
 std::string evaluate_report_table(const EvaluateReport& report);
 
