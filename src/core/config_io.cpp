@@ -227,15 +227,23 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(baseline, patrol_dwell_slots), closed(1, 1000),
        "slots the patrol stays at each of its target points (arrival slot included)"},
       // planner
+      {UAVNAV_KEY(planner, method),
+       {"rollout", "mcts"},
+       "search: rollout (every candidate rolled out once, the best first action played) or "
+       "mcts (UCT over joint actions with progressive widening in the base policy's order)"},
       {UAVNAV_KEY(planner, base_policy),
        {"greedy-shaped", "greedy"},
        "policy that finishes each rollout (and ranks the candidates)"},
       {UAVNAV_KEY(planner, candidates), closed(0, 4096),
-       "joint actions rolled out per decision, the base policy's best first; 0 = every "
-       "action of the agents' set"},
+       "rollout: joint actions rolled out per decision, the base policy's best first; 0 = "
+       "every action of the agents' set"},
       {UAVNAV_KEY(planner, depth_slots), closed(0, 100000),
        "slots simulated per rollout; 0 = to the end of the episode (then the planner never "
        "scores below its base policy)"},
+      {UAVNAV_KEY(planner, mcts_iterations), closed(1, 1000000),
+       "mcts: tree iterations per decision, one expansion and one rollout each"},
+      {UAVNAV_KEY(planner, mcts_exploration), closed(0, 1000),
+       "mcts: UCB1 exploration constant, in units of mdp.alpha1"},
       // oracle
       {UAVNAV_KEY(oracle, max_nodes), closed(1e3, 1e12),
        "search nodes the oracle may expand before it stops without a proof (an error)"},

@@ -121,7 +121,7 @@ TEST(ConfigSchema, CoversEveryFieldOfConfigHpp) {
 TEST(ConfigSchema, EveryKeyIsReadWrittenAndCompared) {
   const std::vector<std::string> candidates = {"1",         "2",        "3",       "0.5",      "7",
                                                "\"paper\"", "\"sgd\"",  "\"mse\"", "1000",     "0",
-                                               "\"valid\"", "\"none\"", "\"env\"", "\"first\"", "\"greedy\""};
+                                               "\"valid\"", "\"none\"", "\"env\"", "\"first\"", "\"greedy\"", "\"mcts\""};
   const Config defaults;
   for (const ConfigKeyInfo& k : config_schema()) {
     bool changed = false;

@@ -51,6 +51,9 @@ TEST(RolloutPlanner, NeverScoresBelowItsBasePolicyAtFullDepth) {
       PlannerOptions options;
       options.base.coverage_shaping = shaped;
       options.candidates = 4;
+      // Both searches: the rollout on odd sizes, mcts on the others.
+      if (points == 10) options.method = PlannerMethod::kMcts;
+      options.mcts_iterations = 8;
       RolloutPlanner planner(options);
       GreedyPolicy base(options.base);
       for (std::uint64_t e = 0; e < 4; ++e) {
@@ -79,6 +82,31 @@ TEST(RolloutPlanner, OneCandidateIsTheBasePolicy) {
     const std::uint64_t seed = derive_seed(5, Stream::kTestEpisode, e);
     EXPECT_EQ(play(game, planner, seed).actions, play(game, base, seed).actions);
   }
+}
+
+// mcts with one iteration opens only the base policy's choice and rolls the base policy out.
+TEST(RolloutPlanner, MctsWithOneIterationIsTheBasePolicyAndMoreIterationsHelp) {
+  const UavGame game(sized(10, 30), 3);
+  PlannerOptions one;
+  one.method = PlannerMethod::kMcts;
+  one.mcts_iterations = 1;
+  RolloutPlanner planner(one);
+  GreedyPolicy base(one.base);
+  PlannerOptions many = one;
+  many.mcts_iterations = 48;
+  RolloutPlanner wide(many), wide_again(many);
+  double base_sum = 0.0, wide_sum = 0.0;
+  for (std::uint64_t e = 0; e < 3; ++e) {
+    const std::uint64_t seed = derive_seed(8, Stream::kTestEpisode, e);
+    const Played b = play(game, base, seed);
+    EXPECT_EQ(play(game, planner, seed).actions, b.actions);
+    const Played w = play(game, wide, seed);
+    EXPECT_EQ(play(game, wide_again, seed).actions, w.actions);  // deterministic
+    EXPECT_GE(w.return_, b.return_);
+    base_sum += b.return_;
+    wide_sum += w.return_;
+  }
+  EXPECT_GT(wide_sum, base_sum);
 }
 
 // The dynamics after reset are deterministic, so at full depth the return the planner expects
@@ -128,9 +156,13 @@ TEST(RolloutPlanner, ConfigNamesTheBadBasePolicy) {
   }
   config.planner.base_policy = "greedy";
   config.planner.candidates = 0;
+  config.planner.method = "mcts";
   const PlannerOptions options = planner_options(config);
   EXPECT_FALSE(options.base.coverage_shaping);
   EXPECT_EQ(options.candidates, 0);
+  EXPECT_EQ(options.method, PlannerMethod::kMcts);
+  config.planner.method = "uct";
+  EXPECT_THROW((void)planner_options(config), ConfigError);
 }
 
 }  // namespace

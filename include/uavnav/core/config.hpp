@@ -104,9 +104,12 @@ struct BaselineConfig {
 
 // The rollout planner (docs/planner.md): a reference policy that searches the simulator.
 struct PlannerConfig {
+  std::string method = "rollout";             // "rollout" (one-step lookahead) or "mcts"
   std::string base_policy = "greedy-shaped";  // rollout policy: "greedy-shaped" or "greedy"
-  int candidates = 16;    // joint actions rolled out per decision (the base's best); 0 = all
+  int candidates = 16;    // rollout: joint actions rolled out per decision; 0 = all
   int depth_slots = 0;    // slots per rollout; 0 = to the end of the episode
+  int mcts_iterations = 128;       // mcts: tree iterations (one rollout each) per decision
+  double mcts_exploration = 1.0;   // mcts: UCB1 constant, in units of alpha_1
 };
 
 // The hindsight oracle (docs/planner.md): exact optimum of a small determinised episode.

@@ -1,12 +1,16 @@
-// The rollout planner (docs/planner.md): an online, model-based reference policy. At each
-// slot it clones the current state, tries the base policy's best `candidates` joint actions
-// of the agents' set A_{s_t}, finishes each with the base policy (greedy or greedy-shaped)
-// for `depth_slots` slots (0: to the end of the episode), and plays the first action of the
-// best eq. (19) return. After reset an episode has no random draws left (docs/model.md, "One
-// slot"), so a rollout is the exact future of its action sequence: the planner uses the
-// simulator, never a draw the episode has not made. With full-depth rollouts it is
-// "fortified" (Bertsekas): it keeps the best action sequence found so far and follows it
-// unless a rollout beats it, so its return is never below its base policy's on any episode.
+// The planner (docs/planner.md): an online, model-based reference policy. At each slot it
+// clones the current state and searches forward with the simulator; every search ends its
+// lines with the base policy (greedy-shaped or greedy) for `depth_slots` slots (0: to the end
+// of the episode), scored by the true eq. (19) return. After reset an episode has no random
+// draws left (docs/model.md, "One slot"), so a simulated line is the exact future of its
+// actions: the planner uses the model, never a draw the episode has not made.
+//   rollout: the base policy's best `candidates` joint actions of A_{s_t} are each rolled out
+//            once (one-step lookahead with a base policy, Bertsekas' rollout algorithm);
+//   mcts:    UCT over joint actions, `mcts_iterations` per decision, children opened in the
+//            base policy's order as the visits grow (progressive widening).
+// Both are "fortified" at full depth: the planner keeps the best action sequence found so far
+// and follows it unless the search beats it, so its return is never below its base policy's
+// on any episode.
 #pragma once
 
 #include <cstdint>
@@ -20,13 +24,18 @@
 
 namespace uavnav::env {
 
+enum class PlannerMethod { kRollout, kMcts };
+
 struct PlannerOptions {
+  PlannerMethod method = PlannerMethod::kRollout;
   GreedyOptions base{TieBreak::kEe, true};  // the rollout (and ranking) policy
-  int candidates = 16;                      // 0 = every action of A_{s_t}
+  int candidates = 16;                      // rollout: 0 = every action of A_{s_t}
   int depth_slots = 0;                      // 0 = to the end of the episode
+  int mcts_iterations = 128;
+  double mcts_exploration = 1.0;  // in units of alpha_1
 };
 
-// From game.config().planner and .baseline (planner.base_policy parsed here, once).
+// From config.planner and config.baseline (planner.method and .base_policy parsed here, once).
 PlannerOptions planner_options(const Config& config);
 
 class RolloutPlanner : public Policy {
@@ -46,9 +55,27 @@ class RolloutPlanner : public Policy {
     int action = 0;
     GreedyScore score;  // the base policy's one-slot score, for the ranking
   };
-  // Plays `first` and then the base policy from `from` (copied into sim_); returns the
-  // eq. (19) return; with record, the actions and rewards go to rollout_actions_/_rewards_.
+  struct Node {  // of the mcts tree
+    int action = 0;
+    double reward = 0.0;  // eq. (19) reward of the edge into this node
+    bool terminal = false;
+    bool ranked_done = false;
+    int visits = 0;
+    double value_sum = 0.0;  // sum of the returns-to-go from this node's state
+    std::vector<int> children;
+    std::vector<Candidate> ranked;
+  };
+  // The valid actions of A_{s} for `state`, in the base policy's order (its choice first).
+  void rank(const UavState& state, std::vector<Candidate>& out);
+  // Plays the base policy on sim_ (already at the line's state) for at most `slots` slots
+  // (0: to the end), adding each eq. (19) reward to `total` in play order (the order the
+  // episode sums them, so equal lines compare equal); with record, appends to line_*.
+  double finish(int slots, bool record, double total);
+  // Copies `from` into sim_, plays `first`, then finish(); returns the return from `from`.
   double rollout(const UavState& from, int first, bool record);
+  // The searches: the best return found from `state`; with the best line in line_*.
+  double search_rollout(const UavState& state);
+  double search_mcts(const UavState& state);
 
   PlannerOptions options_;
   GreedyPolicy base_;
@@ -56,8 +83,12 @@ class RolloutPlanner : public Policy {
   std::unique_ptr<UavState> sim_;
   std::vector<std::uint8_t> mask_;
   std::vector<Candidate> candidates_;
-  std::vector<int> rollout_actions_;
-  std::vector<double> rollout_rewards_;
+  std::vector<int> line_actions_;
+  std::vector<double> line_rewards_;
+  // mcts: the tree of this decision and the states of its nodes (storage reused).
+  std::vector<Node> nodes_;
+  std::vector<std::unique_ptr<UavState>> node_states_;
+  std::vector<int> path_;
   // Fortification: the best known action sequence from slot plan_start_ on, and the eq. (19)
   // reward of each of its slots.
   std::vector<int> plan_;
@@ -67,7 +98,7 @@ class RolloutPlanner : public Policy {
   double last_planned_return_ = 0.0;
 };
 
-// The planner configured from game.config() (ConfigError on a bad planner.base_policy).
+// The planner configured from game.config() (ConfigError on a bad planner key).
 std::unique_ptr<Policy> make_planner(const UavGame& game);
 
 }  // namespace uavnav::env
