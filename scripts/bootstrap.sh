@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
+  python3-dev pybind11-dev python3-pytest
 )
 
 missing=()

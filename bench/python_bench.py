@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Env steps/s through Python (README, docs/python.md), in one process, one thread:
+the C++ step loop alone, the single env stepped from Python, and the vector env at 1, 64 and
+256 envs. Random valid joint actions everywhere (from Python: argmax of mask x uniform noise,
+in preallocated NumPy arrays). The paper's scenario (|P| = 14, 3 UAVs, 100 devices).
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py
+"""
+import argparse
+import time
+
+import numpy as np
+
+import uavnav
+from uavnav import _uavnav
+
+
+def single_env(steps):
+    env = uavnav.UavRelayEnv(seed=1)
+    rng = np.random.default_rng(1)
+    _, info = env.reset()
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        a = int(np.argmax(info["action_mask"] * rng.random(env.action_space.n)))
+        _, _, done, _, info = env.step(a)
+        if done:
+            _, info = env.reset()
+    return steps / (time.perf_counter() - t0)
+
+
+def vector_env(num_envs, batches):
+    vec = uavnav.VectorEnv(num_envs, seed=1, num_threads=1, mask="valid")
+    rng = np.random.default_rng(1)
+    _, info = vec.reset()
+    noise = np.empty(info["action_mask"].shape)
+    t0 = time.perf_counter()
+    for _ in range(batches):
+        rng.random(out=noise)
+        noise *= info["action_mask"]
+        actions = noise.argmax(axis=1)
+        _, _, _, _, info = vec.step(actions)
+    return num_envs * batches / (time.perf_counter() - t0)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=200000, help="env steps per measurement")
+    args = ap.parse_args()
+    n = args.steps
+    cpp = _uavnav.cpp_steps_per_second("", [], 1, n)
+    rows = [("C++ step loop (random valid actions)", cpp),
+            ("single env from Python (UavRelayEnv.step)", single_env(n // 10))]
+    for envs in (1, 64, 256):
+        rows.append((f"VectorEnv, {envs} envs, 1 thread", vector_env(envs, max(1, n // envs))))
+    print("| loop | env steps/s | vs C++ loop |")
+    print("|---|---|---|")
+    for name, rate in rows:
+        print(f"| {name} | {rate:,.0f} | {rate / cpp:.2f} |")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,53 @@
+# The Python bindings (docs/python.md): the extension module uavnav._uavnav and the pure
+# Python package around it, assembled in BUILD/python/uavnav (PYTHONPATH=BUILD/python).
+#
+# The interpreter must have numpy. `python3` on PATH may be another installation than
+# Debian's /usr/bin/python3 (where python3-numpy and python3-pytest live), so the first of
+# UAVNAV_PYTHON, python3 on PATH and /usr/bin/python3 that imports numpy is used, and named.
+set(UAVNAV_PYTHON "" CACHE FILEPATH "Python interpreter for the bindings (must have numpy)")
+set(candidates ${UAVNAV_PYTHON})
+find_program(path_python3 NAMES python3 NO_CACHE)
+list(APPEND candidates ${path_python3} /usr/bin/python3)
+set(chosen "")
+foreach(candidate IN LISTS candidates)
+  if(candidate AND EXISTS "${candidate}" AND NOT chosen)
+    execute_process(COMMAND "${candidate}" -c "import numpy"
+                    RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
+    if(has_numpy EQUAL 0)
+      set(chosen "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(NOT chosen)
+  message(WARNING "uavnav: no Python interpreter with numpy (tried: ${candidates}); the "
+                  "Python module is not built. scripts/bootstrap.sh installs python3-numpy.")
+  return()
+endif()
+set(PYTHON_EXECUTABLE "${chosen}" CACHE FILEPATH "" FORCE)
+set(Python_EXECUTABLE "${chosen}")
+find_package(pybind11 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(WARNING "uavnav: pybind11 not found; the Python module is not built. "
+                  "scripts/bootstrap.sh installs pybind11-dev.")
+  return()
+endif()
+message(STATUS "uavnav: Python bindings for ${chosen} (it has numpy)")
+
+pybind11_add_module(uavnav_python MODULE src/uavnav_python.cpp)
+set_target_properties(uavnav_python PROPERTIES OUTPUT_NAME _uavnav
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/uavnav)
+target_link_libraries(uavnav_python PRIVATE uavnav_lib)
+file(GLOB UAVNAV_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/uavnav/*.py)
+foreach(source IN LISTS UAVNAV_PY_SOURCES)
+  get_filename_component(name ${source} NAME)
+  configure_file(${source} ${PROJECT_BINARY_DIR}/python/uavnav/${name} COPYONLY)
+endforeach()
+
+if(BUILD_TESTING AND NOT UAVNAV_SANITIZE)
+  # Under the sanitizers the module would need the ASan runtime preloaded into Python.
+  # Registered whenever the module is built: without pytest (python3-pytest) it fails.
+  add_test(NAME Python.pytest
+           COMMAND "${chosen}" -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;UAVNAV_CLI=$<TARGET_FILE:uavnav>")
+endif()

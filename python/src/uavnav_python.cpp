@@ -1,0 +1,541 @@
+// The Python bindings (docs/python.md): their own layer on top of uavnav::uavnav. The C++
+// core never includes pybind11. Python-facing semantics (Gymnasium names, autoreset) live in
+// python/uavnav/*.py; this file exposes the stepping, batched and without a copy per env.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <barrier>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "uavnav/core/config.hpp"
+#include "uavnav/core/config_io.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/core/random.hpp"
+#include "uavnav/env/metrics.hpp"
+#include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/simulate.hpp"
+#include "uavnav/experiments/train.hpp"
+
+namespace py = pybind11;
+
+namespace uavnav::python {
+namespace {
+
+enum class ObsMode { kEnv, kAgent };
+enum class MaskKind { kSafe, kValid };
+
+ObsMode parse_obs_mode(const std::string& name) {
+  if (name == "env") return ObsMode::kEnv;
+  if (name == "agent") return ObsMode::kAgent;
+  throw ConfigError("obs_mode = '" + name +
+                    "': allowed values are 'env' (mdp.observation: rich or paper) and 'agent' "
+                    "(the DQN agents' features, agent.features = moves)");
+}
+
+MaskKind parse_mask_kind(const std::string& name) {
+  if (name == "safe") return MaskKind::kSafe;
+  if (name == "valid") return MaskKind::kValid;
+  throw ConfigError("mask = '" + name + "': allowed values are 'safe' and 'valid'");
+}
+
+// Episode k of environment `index` under base seed `seed`: the stream of `uavnav simulate
+// --seed S` for index 0 (derive_seed(S, kTestEpisode, k)); index i shifts by i * 2^32.
+std::uint64_t episode_seed(std::uint64_t seed, std::uint64_t index, std::uint64_t episode) {
+  return derive_seed(seed, Stream::kTestEpisode, (index << 32) + episode);
+}
+
+// One environment of a scenario: its state, its episode counter, its observation mode.
+struct Slot {
+  std::unique_ptr<env::UavState> state;
+  std::uint64_t base_seed = 0;
+  std::uint64_t index = 0;
+  std::uint64_t episode = 0;     // of the current episode
+  std::uint64_t episode_id = 0;  // increases at every reset (policies reseed on a change)
+  bool started = false;
+  bool needs_reset = false;  // vector env: reset at the next step (Gymnasium next-step mode)
+
+  void reset(const env::UavGame& game, std::optional<std::uint64_t> seed) {
+    if (seed) {
+      base_seed = *seed;
+      episode = 0;
+    } else if (started) {
+      ++episode;
+    }
+    started = true;
+    ++episode_id;
+    const std::uint64_t s = episode_seed(base_seed, index, episode);
+    if (!state) {
+      state = game.new_state(s);
+    } else {
+      game.reset(static_cast<env::State&>(*state), s);
+    }
+    needs_reset = false;
+  }
+  std::uint64_t current_episode_seed() const { return episode_seed(base_seed, index, episode); }
+};
+
+void write_observation(const env::UavState& state, ObsMode mode, float* out, int size) {
+  const std::span<float> view(out, static_cast<std::size_t>(size));
+  if (mode == ObsMode::kAgent) {
+    experiments::agent_observation(state, experiments::Features::kMoves, view);
+  } else {
+    state.observation(view);
+  }
+}
+
+void write_mask(const env::UavState& state, MaskKind kind, std::uint8_t* out, int size) {
+  const std::span<std::uint8_t> view(out, static_cast<std::size_t>(size));
+  if (kind == MaskKind::kSafe) {
+    state.safe_actions_mask(view);
+  } else {
+    state.legal_actions_mask(view);
+  }
+}
+
+py::dict metrics_dict(const env::EpisodeMetrics& m) {
+  py::dict d;
+  for (const env::MetricInfo& info : env::metric_infos()) d[info.name] = m.*(info.member);
+  return d;
+}
+
+// The scenario every environment of a run shares: config, graph (from the run seed), sizes.
+class Scenario {
+ public:
+  Scenario(const std::string& config_path, const std::vector<std::string>& overrides,
+           std::uint64_t seed, const std::string& obs_mode)
+      : config_(make_config(config_path, overrides)),
+        game_(std::make_shared<env::UavGame>(config_, seed)),
+        seed_(seed),
+        mode_(parse_obs_mode(obs_mode)) {
+    obs_size_ = mode_ == ObsMode::kAgent
+                    ? experiments::agent_observation_size(*game_, experiments::Features::kMoves)
+                    : game_->observation_size();
+  }
+  const env::UavGame& game() const { return *game_; }
+  std::shared_ptr<const env::UavGame> game_ptr() const { return game_; }
+  std::uint64_t seed() const { return seed_; }
+  ObsMode mode() const { return mode_; }
+  int obs_size() const { return obs_size_; }
+  int num_actions() const { return game_->num_distinct_actions(); }
+  const Config& config() const { return config_; }
+
+ private:
+  Config config_;
+  std::shared_ptr<env::UavGame> game_;
+  std::uint64_t seed_;
+  ObsMode mode_;
+  int obs_size_ = 0;
+};
+
+// A single environment (the Python class wraps it with Gymnasium's names).
+class Env {
+ public:
+  Env(const std::string& config_path, const std::vector<std::string>& overrides, std::uint64_t seed,
+      std::uint64_t index, const std::string& obs_mode)
+      : scenario_(config_path, overrides, seed, obs_mode) {
+    slot_.base_seed = seed;
+    slot_.index = index;
+  }
+
+  py::array_t<float> reset(std::optional<std::uint64_t> seed) {
+    slot_.reset(scenario_.game(), seed);
+    return observation();
+  }
+
+  // (obs, reward, terminated, info) of one slot; ValueError for an invalid action.
+  py::tuple step(int action) {
+    const env::UavState& s = state();
+    if (s.is_terminal()) throw std::invalid_argument("step: the episode is over; call reset()");
+    if (!s.is_legal(action)) {
+      throw std::invalid_argument("step: action = " + std::to_string(action) +
+                                  " is not a valid joint action now (see info['action_mask'])");
+    }
+    const double reward = slot_.state->apply_action(action);
+    return py::make_tuple(observation(), reward, s.is_terminal(), step_info());
+  }
+
+  py::array_t<float> observation() const {
+    py::array_t<float> out(scenario_.obs_size());
+    write_observation(state(), scenario_.mode(), out.mutable_data(), scenario_.obs_size());
+    return out;
+  }
+  py::array_t<std::uint8_t> mask(const std::string& kind) const {
+    py::array_t<std::uint8_t> out(scenario_.num_actions());
+    write_mask(state(), parse_mask_kind(kind), out.mutable_data(), scenario_.num_actions());
+    return out;
+  }
+
+  py::dict step_info() const {
+    const env::UavState& s = state();
+    py::dict info;
+    info["slot"] = s.time_slot();
+    info["episode_seed"] = slot_.current_episode_seed();
+    info["action_mask"] = mask("valid");
+    info["safe_action_mask"] = mask("safe");
+    if (s.time_slot() > 0) {
+      const env::StepRecord& r = s.last_step();
+      info["ee_bit_per_j"] = r.ee_bit_per_j;
+      info["normalised_ee"] = r.normalised_ee;
+      info["mean_aoi"] = r.mean_normalised_aoi;
+      info["uplink_bits"] = r.uplink_bits;
+      info["delivered_bits"] = r.delivered_bits;
+      info["energy_j"] = r.energy_j;
+      info["trajectory_violated"] = r.trajectory_violated;
+      info["coverage_violated"] = r.coverage_violated;
+      info["energy_violated"] = r.energy_violated;
+      info["aoi_violated"] = r.aoi_violated;
+    }
+    return info;
+  }
+
+  py::dict metrics() const { return metrics_dict(state().metrics()); }
+  py::dict layout() const {
+    const env::UavState& s = state();
+    const auto& graph = scenario_.game().graph();
+    py::list points, uavs, devices, links;
+    for (const auto& p : graph.points) points.append(py::make_tuple(p.x_m, p.y_m));
+    for (int p = 0; p < graph.num_points(); ++p)
+      for (const auto& l : graph.adjacency[static_cast<std::size_t>(p)])
+        if (p < l.to) links.append(py::make_tuple(p, l.to));
+    for (int u = 0; u < s.num_uavs(); ++u) uavs.append(s.uav_point(u));
+    for (const auto& d : s.layout().devices) devices.append(py::make_tuple(d.x_m, d.y_m));
+    py::dict out;
+    out["area_m"] = scenario_.config().scenario.area_m;
+    out["points"] = points;
+    out["links"] = links;
+    out["uav_points"] = uavs;
+    out["devices"] = devices;
+    return out;
+  }
+
+  const env::UavState& state() const {
+    if (!slot_.state) throw std::logic_error("call reset() before using the environment");
+    return *slot_.state;
+  }
+  const Scenario& scenario() const { return scenario_; }
+  std::uint64_t episode_id() const { return slot_.episode_id; }
+  std::uint64_t episode_seed_now() const { return slot_.current_episode_seed(); }
+
+ private:
+  Scenario scenario_;
+  Slot slot_;
+};
+
+// Runs f(begin, end) over [0, n) split into `threads` contiguous chunks; the caller's thread
+// takes the first. Results do not depend on the split: every environment is independent.
+class Pool {
+ public:
+  explicit Pool(int threads) : threads_(std::max(1, threads)), start_(threads_), done_(threads_) {
+    for (int w = 1; w < threads_; ++w) {
+      workers_.emplace_back([this, w](std::stop_token stop) {
+        for (;;) {
+          start_.arrive_and_wait();
+          if (stop.stop_requested() || quit_) return;
+          run_chunk(w);
+          done_.arrive_and_wait();
+        }
+      });
+    }
+  }
+  ~Pool() {
+    quit_ = true;
+    for (auto& w : workers_) w.request_stop();
+    if (threads_ > 1) start_.arrive_and_wait();
+  }
+  void run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
+    n_ = n;
+    task_ = &f;
+    if (threads_ > 1) start_.arrive_and_wait();
+    run_chunk(0);
+    if (threads_ > 1) done_.arrive_and_wait();
+  }
+  int threads() const { return threads_; }
+
+ private:
+  void run_chunk(int w) {
+    const std::size_t per = (n_ + threads_ - 1) / threads_;
+    const std::size_t begin = std::min(n_, per * static_cast<std::size_t>(w));
+    const std::size_t end = std::min(n_, begin + per);
+    if (begin < end) (*task_)(begin, end);
+  }
+  int threads_;
+  std::barrier<> start_, done_;
+  std::vector<std::jthread> workers_;
+  std::size_t n_ = 0;
+  const std::function<void(std::size_t, std::size_t)>* task_ = nullptr;
+  bool quit_ = false;
+};
+
+// N environments of one scenario stepped in C++ from one call (EnvPool-style). Env i is
+// Env(config, seed, index = i). Autoreset: Gymnasium's next-step mode.
+class VectorEnv {
+ public:
+  VectorEnv(int num_envs, const std::string& config_path, const std::vector<std::string>& overrides,
+            std::uint64_t seed, int num_threads, const std::string& obs_mode,
+            const std::string& mask)
+      : scenario_(config_path, overrides, seed, obs_mode),
+        mask_(parse_mask_kind(mask)),
+        pool_(num_threads) {
+    if (num_envs < 1 || num_envs > 1000000)
+      throw ConfigError("num_envs = " + std::to_string(num_envs) + ": allowed 1..1000000");
+    if (num_threads < 1 || num_threads > 1024)
+      throw ConfigError("num_threads = " + std::to_string(num_threads) + ": allowed 1..1024");
+    slots_.resize(static_cast<std::size_t>(num_envs));
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      slots_[i].base_seed = seed;
+      slots_[i].index = i;
+    }
+    // The output arrays are allocated once and refilled by every call (no allocation, and no
+    // page faults of fresh large arrays, per step).
+    const auto n = static_cast<py::ssize_t>(slots_.size());
+    obs_ = py::array_t<float>({n, static_cast<py::ssize_t>(scenario_.obs_size())});
+    masks_ = py::array_t<std::uint8_t>({n, static_cast<py::ssize_t>(scenario_.num_actions())});
+    rewards_ = py::array_t<double>(n);
+    terminated_ = py::array_t<bool>(n);
+    truncated_ = py::array_t<bool>(n);
+  }
+
+  std::size_t size() const { return slots_.size(); }
+
+  // (obs [N, O], masks [N, A])
+  py::tuple reset(std::optional<std::uint64_t> seed) {
+    float* o = obs_.mutable_data();
+    std::uint8_t* m = masks_.mutable_data();
+    {
+      py::gil_scoped_release release;
+      pool_.run(slots_.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          slots_[i].reset(scenario_.game(), seed);
+          fill(i, o, m);
+        }
+      });
+    }
+    reset_done_ = true;
+    return py::make_tuple(obs_, masks_);
+  }
+
+  // (obs, rewards, terminated, truncated, masks) for actions [N]
+  py::tuple step(py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> actions) {
+    if (!reset_done_) throw std::logic_error("call reset() before step()");
+    if (actions.ndim() != 1 || static_cast<std::size_t>(actions.shape(0)) != slots_.size()) {
+      throw std::invalid_argument("step: actions must have shape (" +
+                                  std::to_string(slots_.size()) + ",)");
+    }
+    const std::int64_t* a = actions.data();
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      if (slots_[i].needs_reset) continue;  // the action is ignored: this env resets
+      if (a[i] < 0 || a[i] > 0x7fffffff || !slots_[i].state->is_legal(static_cast<int>(a[i]))) {
+        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
+                                    std::to_string(a[i]) + " is not a valid joint action now");
+      }
+    }
+    float* o = obs_.mutable_data();
+    std::uint8_t* m = masks_.mutable_data();
+    double* r = rewards_.mutable_data();
+    bool* te = terminated_.mutable_data();
+    bool* tr = truncated_.mutable_data();
+    {
+      py::gil_scoped_release release;
+      pool_.run(slots_.size(), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+          Slot& s = slots_[i];
+          tr[i] = false;
+          if (s.needs_reset) {
+            s.reset(scenario_.game(), std::nullopt);
+            r[i] = 0.0;
+            te[i] = false;
+          } else {
+            r[i] = s.state->apply_action(static_cast<int>(a[i]));
+            te[i] = s.state->is_terminal();
+            s.needs_reset = te[i];
+          }
+          fill(i, o, m);
+        }
+      });
+    }
+    return py::make_tuple(obs_, rewards_, terminated_, truncated_, masks_);
+  }
+
+  const Scenario& scenario() const { return scenario_; }
+  py::dict metrics(std::size_t i) const { return metrics_dict(slot(i).state->metrics()); }
+  std::uint64_t episode_seed_of(std::size_t i) const { return slot(i).current_episode_seed(); }
+
+ private:
+  const Slot& slot(std::size_t i) const {
+    if (i >= slots_.size() || !slots_[i].state)
+      throw std::out_of_range("env index " + std::to_string(i) + " out of range or not reset");
+    return slots_[i];
+  }
+  void fill(std::size_t i, float* obs, std::uint8_t* masks) const {
+    const env::UavState& s = *slots_[i].state;
+    const int O = scenario_.obs_size(), A = scenario_.num_actions();
+    write_observation(s, scenario_.mode(), obs + i * static_cast<std::size_t>(O), O);
+    std::uint8_t* mask = masks + i * static_cast<std::size_t>(A);
+    if (s.is_terminal()) {  // the next step resets it and ignores its action: allow stay
+      std::fill(mask, mask + A, std::uint8_t{0});
+      mask[0] = 1;
+    } else {
+      write_mask(s, mask_, mask, A);
+    }
+  }
+
+  Scenario scenario_;
+  MaskKind mask_;
+  std::vector<Slot> slots_;
+  Pool pool_;
+  bool reset_done_ = false;
+  py::array_t<float> obs_;
+  py::array_t<std::uint8_t> masks_;
+  py::array_t<double> rewards_;
+  py::array_t<bool> terminated_, truncated_;
+};
+
+// A baseline, the planner, the oracle or a trained model, acting on an Env.
+class Policy {
+ public:
+  Policy(const std::string& spec, const Env& env)
+      : game_(env.scenario().game_ptr()), policy_(experiments::make_policy(spec, *game_)) {}
+  int act(const Env& env) {
+    if (&env.scenario().game() != game_.get())
+      throw std::invalid_argument("policy: made for another environment");
+    if (env.episode_id() != episode_id_) {
+      policy_->begin_episode(env.episode_seed_now());
+      episode_id_ = env.episode_id();
+    }
+    return policy_->select_action(env.state());
+  }
+  std::string name() const { return policy_->name(); }
+
+ private:
+  std::shared_ptr<const env::UavGame> game_;
+  std::unique_ptr<env::Policy> policy_;
+  std::uint64_t episode_id_ = 0;
+};
+
+py::dict simulate(const std::string& policy, int episodes, std::uint64_t seed,
+                  const std::string& config_path, const std::vector<std::string>& overrides,
+                  const std::vector<std::string>& gap) {
+  const Config config = make_config(config_path, overrides);
+  const auto report = experiments::simulate(config, policy, episodes, seed, gap);
+  const py::module_ json = py::module_::import("json");
+  return json.attr("loads")(experiments::simulate_report_json(report));
+}
+
+// Env steps/s of the C++ loop alone (random valid joint actions, resets included), for the
+// Python benchmark's ratio, measured in the same process.
+double cpp_steps_per_second(const std::string& config_path,
+                            const std::vector<std::string>& overrides, std::uint64_t seed,
+                            std::int64_t steps) {
+  const Config config = make_config(config_path, overrides);
+  const env::UavGame game(config, seed);
+  auto state = game.new_state(derive_seed(seed, Stream::kTestEpisode, 0));
+  Rng rng(derive_seed(seed, Stream::kPolicy));
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(game.num_distinct_actions()));
+  std::vector<int> legal;
+  std::uint64_t episode = 0;
+  py::gil_scoped_release release;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t k = 0; k < steps; ++k) {
+    if (state->is_terminal())
+      game.reset(*state, derive_seed(seed, Stream::kTestEpisode, ++episode));
+    state->legal_actions_mask(mask);
+    legal.clear();
+    for (std::size_t a = 0; a < mask.size(); ++a)
+      if (mask[a]) legal.push_back(static_cast<int>(a));
+    state->apply_action(legal[rng.uniform_int(static_cast<std::uint32_t>(legal.size()))]);
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return static_cast<double>(steps) / s;
+}
+
+}  // namespace
+}  // namespace uavnav::python
+
+PYBIND11_MODULE(_uavnav, m) {
+  using namespace uavnav::python;
+  namespace u = uavnav;
+  m.doc() = "uavnav's C++ core (docs/python.md); use the uavnav package, not this module";
+  py::register_exception<u::ConfigError>(m, "ConfigError", PyExc_ValueError);
+  py::register_exception<u::InputError>(m, "InputError", PyExc_ValueError);
+
+  py::class_<Env>(m, "Env")
+      .def(py::init<const std::string&, const std::vector<std::string>&, std::uint64_t,
+                    std::uint64_t, const std::string&>(),
+           py::arg("config_path"), py::arg("overrides"), py::arg("seed"), py::arg("index"),
+           py::arg("obs_mode"))
+      .def("reset", &Env::reset, py::arg("seed") = std::nullopt)
+      .def("step", &Env::step, py::arg("action"))
+      .def("observation", &Env::observation)
+      .def("mask", &Env::mask, py::arg("kind") = "valid")
+      .def("info", &Env::step_info)
+      .def("metrics", &Env::metrics)
+      .def("layout", &Env::layout)
+      .def_property_readonly("num_actions", [](const Env& e) { return e.scenario().num_actions(); })
+      .def_property_readonly("obs_size", [](const Env& e) { return e.scenario().obs_size(); })
+      .def_property_readonly("num_uavs",
+                             [](const Env& e) { return e.scenario().game().num_uavs(); })
+      .def_property_readonly("moves_per_uav",
+                             [](const Env& e) { return e.scenario().game().moves_per_uav(); })
+      .def_property_readonly("horizon",
+                             [](const Env& e) { return e.scenario().game().horizon_slots(); })
+      .def_property_readonly("slot", [](const Env& e) { return e.state().time_slot(); })
+      .def_property_readonly("terminal", [](const Env& e) { return e.state().is_terminal(); })
+      .def_property_readonly("episode_seed", &Env::episode_seed_now)
+      .def("uav_moves",
+           [](const Env& e) {
+             std::vector<int> out;
+             for (int u = 0; u < e.state().num_uavs(); ++u) out.push_back(e.state().num_moves(u));
+             return out;
+           })
+      .def("encode", [](const Env& e, const std::vector<int>& moves) {
+        if (static_cast<int>(moves.size()) != e.scenario().game().num_uavs())
+          throw std::invalid_argument("encode: one move per UAV expected");
+        for (int m : moves)
+          if (m < 0 || m >= e.scenario().game().moves_per_uav())
+            throw std::invalid_argument("encode: move " + std::to_string(m) + " out of range");
+        return e.scenario().game().encode_action(moves);
+      });
+
+  py::class_<VectorEnv>(m, "VectorEnv")
+      .def(py::init<int, const std::string&, const std::vector<std::string>&, std::uint64_t, int,
+                    const std::string&, const std::string&>(),
+           py::arg("num_envs"), py::arg("config_path"), py::arg("overrides"), py::arg("seed"),
+           py::arg("num_threads"), py::arg("obs_mode"), py::arg("mask"))
+      .def("reset", &VectorEnv::reset, py::arg("seed") = std::nullopt)
+      .def("step", &VectorEnv::step, py::arg("actions"))
+      .def("metrics", &VectorEnv::metrics, py::arg("index"))
+      .def("episode_seed", &VectorEnv::episode_seed_of, py::arg("index"))
+      .def_property_readonly("num_envs", &VectorEnv::size)
+      .def_property_readonly("num_actions",
+                             [](const VectorEnv& v) { return v.scenario().num_actions(); })
+      .def_property_readonly("obs_size",
+                             [](const VectorEnv& v) { return v.scenario().obs_size(); });
+
+  py::class_<Policy>(m, "Policy")
+      .def(py::init<const std::string&, const Env&>(), py::arg("spec"), py::arg("env"),
+           py::keep_alive<1, 3>())
+      .def("act", &Policy::act, py::arg("env"))
+      .def_property_readonly("name", &Policy::name);
+
+  m.def("simulate", &simulate, py::arg("policy"), py::arg("episodes"), py::arg("seed"),
+        py::arg("config_path"), py::arg("overrides"), py::arg("gap"));
+  m.def("cpp_steps_per_second", &cpp_steps_per_second, py::arg("config_path"), py::arg("overrides"),
+        py::arg("seed"), py::arg("steps"));
+  m.def("metric_names", [] {
+    std::vector<std::string> out;
+    for (const auto& info : u::env::metric_infos()) out.emplace_back(info.name);
+    return out;
+  });
+}

@@ -1,0 +1,229 @@
+"""The Python API against the command line and against itself (docs/python.md)."""
+import json
+import os
+import pathlib
+import resource
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import uavnav
+
+CLI = os.environ.get("UAVNAV_CLI", str(pathlib.Path(__file__).resolve().parents[2] / "build" / "uavnav"))
+SMALL = {"scenario.num_points": 8, "scenario.horizon_slots": 20}
+
+
+def cli_json(*args):
+    out = subprocess.run([CLI, *args, "--json"], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def test_spaces_and_gymnasium_signatures():
+    env = uavnav.UavRelayEnv(config=SMALL, seed=3)
+    assert env.action_space.n == 125
+    assert env.observation_space.shape[0] > 0
+    assert env.observation_space.dtype == np.float32
+    obs, info = env.reset()
+    assert obs.shape == env.observation_space.shape and obs.dtype == np.float32
+    assert np.all(obs >= 0) and np.all(obs <= 1)
+    assert info["action_mask"].shape == (125,) and info["action_mask"].dtype == np.uint8
+    a = int(np.flatnonzero(info["safe_action_mask"])[0])
+    obs, reward, terminated, truncated, info = env.step(a)
+    assert isinstance(reward, float) and terminated is False and truncated is False
+    for key in ("ee_bit_per_j", "mean_aoi", "trajectory_violated", "energy_violated",
+                "aoi_violated", "coverage_violated", "action_mask"):
+        assert key in info
+    assert env.render().shape == (256, 256, 3)
+
+
+def test_greedy_from_python_equals_uavnav_simulate_json():
+    """The same seed gives the same trajectory and metrics as `uavnav simulate --json`."""
+    config = ["scenario.num_points=10", "scenario.horizon_slots=30"]
+    want = cli_json("simulate", "--policy", "greedy", "--episodes", "3", "--seed", "5",
+                    "--set", config[0], "--set", config[1])
+    # 1. Through the C++ simulate: the very same JSON.
+    got = uavnav.simulate("greedy", episodes=3, seed=5, config=config)
+    assert got == want
+    # 2. Stepped from Python with the greedy callable: the same per-metric means.
+    env = uavnav.UavRelayEnv(config=config, seed=5)
+    greedy = uavnav.make_policy("greedy", env)
+    mine = uavnav.simulate(greedy, episodes=3, seed=5, config=config)
+    for name, value in want["metrics"].items():
+        assert mine["metrics"][name]["mean"] == pytest.approx(value["mean"], rel=1e-12, abs=1e-12), name
+
+
+def test_same_seed_same_trajectory_other_seed_other():
+    def actions(seed):
+        env = uavnav.UavRelayEnv(config=SMALL, seed=seed)
+        policy = uavnav.make_policy("random-safe", env)
+        env.reset()
+        out, done = [], False
+        while not done:
+            a = policy(env)
+            out.append(a)
+            _, _, done, _, _ = env.step(a)
+        return out, env.metrics()
+
+    a1, m1 = actions(7)
+    a2, m2 = actions(7)
+    a3, _ = actions(8)
+    assert a1 == a2 and m1 == m2
+    assert a1 != a3
+
+
+def test_vector_env_equals_single_envs_stepped_by_hand_for_any_thread_count():
+    n, steps = 6, 45  # crosses an episode end (T = 20): autoreset included
+    rng = np.random.default_rng(0)
+    choices = rng.random((steps, n))
+    results = []
+    for threads in (1, 3):
+        vec = uavnav.VectorEnv(n, config=SMALL, seed=11, num_threads=threads, mask="valid")
+        obs, info = vec.reset()
+        trace = [obs.copy()]
+        for k in range(steps):
+            masks = info["action_mask"]
+            acts = np.array([np.flatnonzero(masks[i])[int(choices[k, i] * masks[i].sum())]
+                             for i in range(n)])
+            obs, rew, term, trunc, info = vec.step(acts)
+            trace.append((obs.copy(), rew.copy(), term.copy(), trunc.copy(), acts))
+        results.append(trace)
+    # Threads do not change a bit.
+    for a, b in zip(results[0][1:], results[1][1:]):
+        for x, y in zip(a, b):
+            assert np.array_equal(x, y)
+    # Env i is UavRelayEnv(seed, index=i), with next-step autoreset.
+    for i in range(n):
+        env = uavnav.UavRelayEnv(config=SMALL, seed=11, index=i)
+        obs, _ = env.reset()
+        assert np.array_equal(obs, results[0][0][i])
+        done = False
+        for k in range(steps):
+            v_obs, v_rew, v_term, v_trunc, acts = results[0][k + 1]
+            if done:
+                obs, _ = env.reset()
+                assert v_rew[i] == 0.0 and not v_term[i]
+                done = False
+            else:
+                obs, rew, done, trunc, _ = env.step(int(acts[i]))
+                assert v_rew[i] == rew and v_term[i] == done and v_trunc[i] == trunc
+            assert np.array_equal(v_obs[i], obs)
+
+
+def test_masks_and_autoreset():
+    vec = uavnav.VectorEnv(2, config={"scenario.num_points": 6, "scenario.horizon_slots": 3},
+                           seed=2)
+    obs, info = vec.reset()
+    masks = info["action_mask"]
+    assert masks.shape == (2, 125) and masks[:, 0].all()  # staying is always valid
+    for _ in range(3):
+        obs, rew, term, trunc, info = vec.step(np.zeros(2, dtype=np.int64))
+    assert term.all()
+    obs, rew, term, trunc, info = vec.step(np.zeros(2, dtype=np.int64))  # the reset step
+    assert not term.any() and np.all(rew == 0.0)
+    bad = np.array([0, int(np.flatnonzero(info["action_mask"][1] == 0)[0])])
+    with pytest.raises(ValueError, match=r"actions\[1\]"):
+        vec.step(bad)
+
+
+def test_bad_arguments_raise_value_error_naming_the_key():
+    with pytest.raises(ValueError, match="scenario.num_points"):
+        uavnav.UavRelayEnv(config={"scenario.num_points": 1})
+    with pytest.raises(ValueError, match="scenario.no_such_key"):
+        uavnav.UavRelayEnv(config={"scenario.no_such_key": 1})
+    with pytest.raises(ValueError, match="obs_mode"):
+        uavnav.UavRelayEnv(obs_mode="pixels")
+    with pytest.raises(ValueError, match="seed"):
+        uavnav.UavRelayEnv(seed=-1)
+    with pytest.raises(ValueError, match="num_envs"):
+        uavnav.VectorEnv(0)
+    with pytest.raises(ValueError, match="mask"):
+        uavnav.VectorEnv(2, mask="some")
+    env = uavnav.UavRelayEnv(config=SMALL)
+    _, info = env.reset()
+    invalid = int(np.flatnonzero(info["action_mask"] == 0)[0])
+    with pytest.raises(ValueError, match=f"action = {invalid} "):
+        env.step(invalid)
+    with pytest.raises(ValueError, match="policy 'nope'"):
+        uavnav.make_policy("nope", env)
+    with pytest.raises(ValueError, match="scenario.num_uavs = 3"):
+        uavnav.simulate("greedy", episodes=1, gap="oracle")
+
+
+def test_observation_modes():
+    env = uavnav.UavRelayEnv(config=SMALL, obs_mode="agent")
+    rich = uavnav.UavRelayEnv(config=SMALL)
+    paper = uavnav.UavRelayEnv(config=dict(SMALL, **{"mdp.observation": "paper"}))
+    sizes = [e.observation_space.shape[0] for e in (paper, rich, env)]
+    assert sizes[0] < sizes[1] < sizes[2]
+    for e in (paper, rich, env):
+        obs, _ = e.reset()
+        assert obs.shape[0] == e.observation_space.shape[0]
+
+
+def test_parallel_multi_agent_view():
+    par = uavnav.ParallelUavRelayEnv(config=SMALL, seed=4)
+    obs, infos = par.reset()
+    assert par.agents == ["uav_0", "uav_1", "uav_2"]
+    assert set(obs) == set(par.agents)
+    steps = 0
+    while par.agents:
+        moves = {a: int(np.flatnonzero(infos[a]["action_mask"])[-1]) for a in par.agents}
+        obs, rewards, terms, truncs, infos = par.step(moves)
+        assert len(set(rewards.values())) == 1  # the team's reward
+        steps += 1
+    assert steps == 20
+
+
+def test_policies_from_python_and_a_trained_model(tmp_path):
+    model = tmp_path / "model"
+    subprocess.run([CLI, "train", "--algo", "dqn-replay", "--points", "6", "--episodes", "5",
+                    "--seed", "3", "--quiet", "--out", str(model)], check=True,
+                   capture_output=True)
+    env = uavnav.UavRelayEnv(config={"scenario.num_points": 6}, seed=3)
+    for spec in ("greedy", "greedy-shaped", "patrol", "random-safe", "planner", str(model)):
+        policy = uavnav.make_policy(spec, env)
+        _, info = env.reset()
+        a = policy(env)
+        assert info["action_mask"][a] == 1
+    want = cli_json("evaluate", "--model", str(model), "--episodes", "2", "--seed", "3")
+    got = uavnav.simulate(str(model), episodes=2, seed=3, config={"scenario.num_points": 6})
+    assert got["metrics"] == want["metrics"]
+
+
+def test_no_reference_leaks_over_100k_steps():
+    vec = uavnav.VectorEnv(8, config={"scenario.num_points": 6}, seed=1)
+    obs, info = vec.reset()
+    actions = np.zeros(8, dtype=np.int64)
+
+    def run(steps):
+        nonlocal info
+        for _ in range(steps):
+            obs, rew, term, trunc, info = vec.step(actions)
+
+    single = uavnav.UavRelayEnv(config={"scenario.num_points": 6})
+    single.reset()
+
+    def run_single(steps):
+        for _ in range(steps):
+            _, _, done, _, _ = single.step(0)
+            if done:
+                single.reset()
+
+    run(2000)
+    run_single(2000)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    run(6250)  # 8 envs x 6250 = 50k env steps
+    run_single(50000)
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    assert after - before < 2048, f"max RSS grew by {after - before} KiB over 10^5 steps"
+
+
+def test_torch_example_runs_a_few_hundred_steps():
+    pytest.importorskip("torch")
+    example = pathlib.Path(__file__).resolve().parents[2] / "examples" / "torch_dqn.py"
+    out = subprocess.run([sys.executable, str(example), "--points", "6",
+                          "--envs", "8", "--steps", "400", "--test-episodes", "2"],
+                         check=True, capture_output=True, text=True, env=dict(os.environ)).stdout
+    assert "torch-dqn" in out and "greedy" in out
