@@ -11,7 +11,13 @@ werror=OFF
 python=ON
 if [ "${UAVNAV_SANITIZE:-0}" = 1 ]; then sanitize=ON; benchmarks=OFF; python=OFF; fi
 if [ "${UAVNAV_WERROR:-0}" = 1 ]; then werror=ON; fi
-cmake -S . -B "$build_dir" -G Ninja -DUAVNAV_SANITIZE="$sanitize" \
+log=$(mktemp)
+if ! cmake -S . -B "$build_dir" -G Ninja -DUAVNAV_SANITIZE="$sanitize" \
   -DUAVNAV_BUILD_BENCHMARKS="$benchmarks" -DUAVNAV_WERROR="$werror" \
-  -DUAVNAV_BUILD_PYTHON="$python" >/dev/null
+  -DUAVNAV_BUILD_PYTHON="$python" >"$log" 2>&1; then
+  cat "$log"; rm -f "$log"; exit 1
+fi
+# Say which Python the bindings are built for (or why they are not).
+grep -E 'uavnav: ' "$log" | sed 's/^-- //' || true
+rm -f "$log"
 cmake --build "$build_dir" -j "$(nproc)"
