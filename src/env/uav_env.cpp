@@ -287,11 +287,11 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
 
   // Reuse the episode storage unless a clone still shares it.
   std::shared_ptr<UavState::Episode> ep;
-  if (s.episode_ && s.episode_.use_count() == 1)
-    ep = std::const_pointer_cast<UavState::Episode>(s.episode_);
+  if (s.dyn_.episode && s.dyn_.episode.use_count() == 1)
+    ep = std::const_pointer_cast<UavState::Episode>(s.dyn_.episode);
   else
     ep = std::make_shared<UavState::Episode>();
-  s.episode_.reset();
+  s.dyn_.episode.reset();
   ep->layout = layout;
   ep->num_devices = I;
   ep->ee_ref_bit_per_j = ee_ref_bit_per_j(I);
@@ -359,55 +359,55 @@ UavState::UavState(const UavGame& game) : game_(&game) {
   const int U = game.num_uavs_, P = game.num_points_;
   const auto& sc = game.config_.scenario;
   const int max_devices = std::max(sc.num_devices, sc.num_devices_max);
-  uav_point_.assign(U, 0);
-  uav_speed_class_.assign(U, 0);
-  battery_j_.assign(U, 0.0);
-  owner_.assign(P, -1);
-  visitors_.assign(P, 0);
-  buffer_bits_.reserve(max_devices);
-  carried_bits_.assign(U, 0.0);
-  carried_stamp_.assign(static_cast<size_t>(U) * P, -1);
-  delivered_stamp_.assign(P, 0);
+  dyn_.uav_point.assign(U, 0);
+  dyn_.uav_speed_class.assign(U, 0);
+  dyn_.battery_j.assign(U, 0.0);
+  dyn_.owner.assign(P, -1);
+  dyn_.visitors.assign(P, 0);
+  dyn_.buffer_bits.reserve(max_devices);
+  dyn_.carried_bits.assign(U, 0.0);
+  dyn_.carried_stamp.assign(static_cast<size_t>(U) * P, -1);
+  dyn_.delivered_stamp.assign(P, 0);
   served_capacity_ = max_devices;
   served_scratch_.assign(static_cast<size_t>(U) * max_devices, 0);
   served_count_.assign(U, 0);
-  record_.uav_points.assign(U, 0);
-  record_.uav_propulsion_energy_j.assign(U, 0.0);
-  record_.uav_backhaul_energy_j.assign(U, 0.0);
-  record_.uav_uplink_bits.assign(U, 0.0);
-  record_.uav_delivered_bits.assign(U, 0.0);
-  record_.point_normalised_aoi.assign(P, 0.0);
+  dyn_.record.uav_points.assign(U, 0);
+  dyn_.record.uav_propulsion_energy_j.assign(U, 0.0);
+  dyn_.record.uav_backhaul_energy_j.assign(U, 0.0);
+  dyn_.record.uav_uplink_bits.assign(U, 0.0);
+  dyn_.record.uav_delivered_bits.assign(U, 0.0);
+  dyn_.record.point_normalised_aoi.assign(P, 0.0);
 }
 
 UavState::~UavState() = default;
 
-const scenario::EpisodeLayout& UavState::layout() const { return episode_->layout; }
+const scenario::EpisodeLayout& UavState::layout() const { return dyn_.episode->layout; }
 
 void UavState::reset_from(std::shared_ptr<const Episode> episode) {
   const UavGame& g = *game_;
   const int U = g.num_uavs_, P = g.num_points_;
-  episode_ = std::move(episode);
-  const Episode& ep = *episode_;
-  t_ = 0;
-  terminal_ = false;
-  std::fill(owner_.begin(), owner_.end(), -1);
-  std::fill(visitors_.begin(), visitors_.end(), 0u);
+  dyn_.episode = std::move(episode);
+  const Episode& ep = *dyn_.episode;
+  dyn_.t = 0;
+  dyn_.terminal = false;
+  std::fill(dyn_.owner.begin(), dyn_.owner.end(), -1);
+  std::fill(dyn_.visitors.begin(), dyn_.visitors.end(), 0u);
   for (int u = 0; u < U; ++u) {
-    uav_point_[u] = ep.layout.uav_start_points[u];
-    uav_speed_class_[u] = 0;  // the episode starts loitering
-    battery_j_[u] = g.config_.propulsion.battery_j;
-    visitors_[uav_point_[u]] |= 1u << u;
-    if (owner_[uav_point_[u]] < 0) owner_[uav_point_[u]] = u;
+    dyn_.uav_point[u] = ep.layout.uav_start_points[u];
+    dyn_.uav_speed_class[u] = 0;  // the episode starts loitering
+    dyn_.battery_j[u] = g.config_.propulsion.battery_j;
+    dyn_.visitors[dyn_.uav_point[u]] |= 1u << u;
+    if (dyn_.owner[dyn_.uav_point[u]] < 0) dyn_.owner[dyn_.uav_point[u]] = u;
   }
   if (ep.num_devices > served_capacity_) {  // only for explicit layouts above the config's count
     served_capacity_ = ep.num_devices;
     served_scratch_.assign(static_cast<size_t>(U) * served_capacity_, 0);
   }
-  buffer_bits_.assign(ep.num_devices, 0.0);  // buffers start empty
-  std::fill(carried_bits_.begin(), carried_bits_.end(), 0.0);
-  std::fill(carried_stamp_.begin(), carried_stamp_.end(), -1);
-  std::fill(delivered_stamp_.begin(), delivered_stamp_.end(), 0);  // AoI = 0 at t = 0
-  StepRecord& r = record_;
+  dyn_.buffer_bits.assign(ep.num_devices, 0.0);  // buffers start empty
+  std::fill(dyn_.carried_bits.begin(), dyn_.carried_bits.end(), 0.0);
+  std::fill(dyn_.carried_stamp.begin(), dyn_.carried_stamp.end(), -1);
+  std::fill(dyn_.delivered_stamp.begin(), dyn_.delivered_stamp.end(), 0);  // AoI = 0 at t = 0
+  StepRecord& r = dyn_.record;
   r.slot = 0;
   r.trajectory_violated = r.coverage_violated = r.energy_violated = r.aoi_violated = false;
   r.battery_emptied = r.final_slot = false;
@@ -415,38 +415,41 @@ void UavState::reset_from(std::shared_ptr<const Episode> episode) {
   r.served_devices = r.successful_uplinks = 0;
   r.uplink_bits = r.delivered_bits = r.propulsion_energy_j = r.backhaul_energy_j = 0.0;
   r.energy_j = r.ee_bit_per_j = r.normalised_ee = r.mean_normalised_aoi = r.reward = 0.0;
-  std::copy(uav_point_.begin(), uav_point_.end(), r.uav_points.begin());
+  std::copy(dyn_.uav_point.begin(), dyn_.uav_point.end(), r.uav_points.begin());
   std::fill(r.uav_propulsion_energy_j.begin(), r.uav_propulsion_energy_j.end(), 0.0);
   std::fill(r.uav_backhaul_energy_j.begin(), r.uav_backhaul_energy_j.end(), 0.0);
   std::fill(r.uav_uplink_bits.begin(), r.uav_uplink_bits.end(), 0.0);
   std::fill(r.uav_delivered_bits.begin(), r.uav_delivered_bits.end(), 0.0);
   std::fill(r.point_normalised_aoi.begin(), r.point_normalised_aoi.end(), 0.0);
   (void)P;
-  sum_reward_ = sum_aoi_ = sum_ee_ = sum_nee_ = 0.0;
-  sum_uplink_bits_ = sum_delivered_bits_ = sum_energy_j_ = sum_successful_uplinks_ = 0.0;
-  n_trajectory_ = n_energy_ = n_aoi_ = 0;
+  dyn_.sum_reward = dyn_.sum_aoi = dyn_.sum_ee = dyn_.sum_nee = 0.0;
+  dyn_.sum_uplink_bits = dyn_.sum_delivered_bits = dyn_.sum_energy_j = dyn_.sum_successful_uplinks =
+      0.0;
+  dyn_.n_trajectory = dyn_.n_energy = dyn_.n_aoi = 0;
 }
 
-double UavState::uav_speed_mps(int u) const { return game_->speed_class_mps_[uav_speed_class_[u]]; }
+double UavState::uav_speed_mps(int u) const {
+  return game_->speed_class_mps_[dyn_.uav_speed_class[u]];
+}
 
 int UavState::num_moves(int u) const {
-  return uav_alive(u) ? game_->graph_.degree(uav_point_[u]) + 1 : 1;
+  return uav_alive(u) ? game_->graph_.degree(dyn_.uav_point[u]) + 1 : 1;
 }
 
-int UavState::num_devices() const { return episode_->num_devices; }
+int UavState::num_devices() const { return dyn_.episode->num_devices; }
 
 std::span<const int> UavState::devices_in_coverage(int p) const {
-  const Episode& ep = *episode_;
+  const Episode& ep = *dyn_.episode;
   return std::span<const int>(ep.cov_devices)
       .subspan(static_cast<std::size_t>(ep.cov_start[p]),
                static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
 }
 
-double UavState::ee_ref_bit_per_j() const { return episode_->ee_ref_bit_per_j; }
+double UavState::ee_ref_bit_per_j() const { return dyn_.episode->ee_ref_bit_per_j; }
 
 int UavState::uncovered_points() const {
   int n = 0;
-  for (int owner : owner_) n += owner < 0;
+  for (int owner : dyn_.owner) n += owner < 0;
   return n;
 }
 
@@ -454,7 +457,7 @@ void UavState::legal_actions_mask(std::span<std::uint8_t> mask) const {
   const UavGame& g = *game_;
   if (static_cast<int>(mask.size()) != g.num_actions_)
     throw std::invalid_argument("legal_actions_mask: span size != num_distinct_actions");
-  if (terminal_) {
+  if (dyn_.terminal) {
     std::fill(mask.begin(), mask.end(), 0);
     return;
   }
@@ -471,7 +474,7 @@ void UavState::legal_actions_mask(std::span<std::uint8_t> mask) const {
 
 bool UavState::is_legal(int joint_action) const {
   const UavGame& g = *game_;
-  if (terminal_ || joint_action < 0 || joint_action >= g.num_actions_) return false;
+  if (dyn_.terminal || joint_action < 0 || joint_action >= g.num_actions_) return false;
   const int* digit = &g.action_digit_[joint_action * g.num_uavs_];
   for (int u = 0; u < g.num_uavs_; ++u)
     if (digit[u] >= num_moves(u)) return false;
@@ -496,9 +499,9 @@ bool UavState::would_violate_trajectory(int joint_action) const {
   const int* digit = &g.action_digit_[joint_action * U];
   int to[32];
   for (int u = 0; u < U; ++u) {
-    to[u] = g.move_target_[uav_point_[u] * g.moves_per_uav_ + digit[u]];
+    to[u] = g.move_target_[dyn_.uav_point[u] * g.moves_per_uav_ + digit[u]];
     if (!uav_alive(u)) continue;
-    if (digit[u] != 0 && to[u] != kBsPoint && (visitors_[to[u]] & ~(1u << u)) != 0) return true;
+    if (digit[u] != 0 && to[u] != kBsPoint && (dyn_.visitors[to[u]] & ~(1u << u)) != 0) return true;
     for (int v = 0; v < u; ++v)
       if (uav_alive(v) && to[v] == to[u] && to[u] != kBsPoint) return true;
   }
@@ -506,13 +509,13 @@ bool UavState::would_violate_trajectory(int joint_action) const {
 }
 
 double UavState::normalised_aoi(int p) const {
-  if (!episode_->point_has_devices[p]) return 0.0;
+  if (!dyn_.episode->point_has_devices[p]) return 0.0;
   // eq. (13): t minus the stamp of the freshest delivered packet, normalised and capped.
-  return std::min(1.0, (t_ - delivered_stamp_[p]) / game_->config_.mdp.aoi_ref_slots);
+  return std::min(1.0, (dyn_.t - dyn_.delivered_stamp[p]) / game_->config_.mdp.aoi_ref_slots);
 }
 
 double UavState::mean_normalised_aoi() const {
-  const Episode& ep = *episode_;
+  const Episode& ep = *dyn_.episode;
   if (ep.num_device_points == 0) return 0.0;
   double sum = 0.0;
   for (int p = 0; p < game_->num_points_; ++p) sum += normalised_aoi(p);
@@ -535,11 +538,11 @@ struct UavState::SlotTotals {
 
 double UavState::apply_action(int joint_action) {
   if (!is_legal(joint_action))
-    throw std::invalid_argument(terminal_ ? "apply_action: terminal state"
-                                          : "apply_action: illegal joint action " +
-                                                std::to_string(joint_action));
-  ++t_;
-  record_.slot = t_;
+    throw std::invalid_argument(dyn_.terminal ? "apply_action: terminal state"
+                                              : "apply_action: illegal joint action " +
+                                                    std::to_string(joint_action));
+  ++dyn_.t;
+  dyn_.record.slot = dyn_.t;
   SlotTotals totals;
   fly(&game_->action_digit_[joint_action * game_->num_uavs_], totals);  // 1, eqs. (9)-(11)
   generate_data();                                                      // 2
@@ -555,37 +558,38 @@ void UavState::fly(const int* digit, SlotTotals& totals) {
   const int U = g.num_uavs_;
   const int M = g.moves_per_uav_;
   const int num_classes = static_cast<int>(g.speed_class_mps_.size());
-  StepRecord& r = record_;
+  StepRecord& r = dyn_.record;
   unsigned active = 0;
   bool trajectory = false;
   for (int u = 0; u < U; ++u) {
     r.uav_propulsion_energy_j[u] = r.uav_backhaul_energy_j[u] = 0.0;
     r.uav_uplink_bits[u] = r.uav_delivered_bits[u] = 0.0;
-    if (battery_j_[u] <= 0.0) continue;
+    if (dyn_.battery_j[u] <= 0.0) continue;
     active |= 1u << u;
-    const int from = uav_point_[u];
+    const int from = dyn_.uav_point[u];
     const int to = g.move_target_[from * M + digit[u]];
     const int cls = g.move_speed_id_[from * M + digit[u]];
-    const double e_j = g.flight_energy_j_[uav_speed_class_[u] * num_classes + cls];
+    const double e_j = g.flight_energy_j_[dyn_.uav_speed_class[u] * num_classes + cls];
     r.uav_propulsion_energy_j[u] = e_j;
     totals.propulsion_j += e_j;
-    uav_speed_class_[u] = cls;
-    uav_point_[u] = to;
+    dyn_.uav_speed_class[u] = cls;
+    dyn_.uav_point[u] = to;
     // (15), second part: entering a point another UAV visited earlier (b excepted).
-    if (digit[u] != 0 && to != kBsPoint && (visitors_[to] & ~(1u << u)) != 0) trajectory = true;
+    if (digit[u] != 0 && to != kBsPoint && (dyn_.visitors[to] & ~(1u << u)) != 0) trajectory = true;
   }
   // (15), first part: two active UAVs at one point other than b.
   for (int u = 0; u < U; ++u) {
     if (!(active >> u & 1u)) continue;
     for (int v = 0; v < u; ++v)
-      if ((active >> v & 1u) && uav_point_[v] == uav_point_[u] && uav_point_[u] != kBsPoint)
+      if ((active >> v & 1u) && dyn_.uav_point[v] == dyn_.uav_point[u] &&
+          dyn_.uav_point[u] != kBsPoint)
         trajectory = true;
   }
   for (int u = 0; u < U; ++u) {
     if (!(active >> u & 1u)) continue;
-    const int p = uav_point_[u];
-    visitors_[p] |= 1u << u;
-    if (owner_[p] < 0) owner_[p] = u;  // simultaneous arrivals: the lowest index owns it
+    const int p = dyn_.uav_point[u];
+    dyn_.visitors[p] |= 1u << u;
+    if (dyn_.owner[p] < 0) dyn_.owner[p] = u;  // simultaneous arrivals: the lowest index owns it
   }
   totals.active = active;
   totals.trajectory = trajectory;
@@ -596,21 +600,21 @@ void UavState::generate_data() {
   const Config& cfg = game_->config_;
   const double gen_bits = cfg.data.device_rate_bps * cfg.scenario.slot_s;
   const double cap_bits = cfg.data.device_buffer_bits;
-  double* buf = buffer_bits_.data();
-  const int I = episode_->num_devices;
+  double* buf = dyn_.buffer_bits.data();
+  const int I = dyn_.episode->num_devices;
   for (int i = 0; i < I; ++i) buf[i] = std::min(buf[i] + gen_bits, cap_bits);
 }
 
 // 3. Uplink at the new positions, eqs. (1)-(5).
 void UavState::uplink(SlotTotals& totals) {
   const UavGame& g = *game_;
-  const Episode& ep = *episode_;
+  const Episode& ep = *dyn_.episode;
   const Config& cfg = g.config_;
   const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
   const unsigned active = totals.active;
-  const int t = t_;
-  StepRecord& r = record_;
-  double* buf = buffer_bits_.data();
+  const int t = dyn_.t;
+  StepRecord& r = dyn_.record;
+  double* buf = dyn_.buffer_bits.data();
   // Association (channel::wins_max_sinr): among the active UAVs within coverage, the one with
   // the highest received power (= the interference-free SINR, the noise being common); ties
   // to the lowest UAV index.
@@ -621,12 +625,12 @@ void UavState::uplink(SlotTotals& totals) {
   for (int u = 0; u < U; ++u) {
     served_count_[u] = 0;
     if (!(active >> u & 1u)) continue;
-    const int p = uav_point_[u];
+    const int p = dyn_.uav_point[u];
     int count = 0;
     for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
       const int i = ep.cov_devices[c];
       const auto power_of = [&](int v) {
-        const int pv = uav_point_[v];
+        const int pv = dyn_.uav_point[v];
         return (active >> v & 1u) && in_cov[pv * I + i]
                    ? gain[static_cast<size_t>(pv * U + v) * I + i]
                    : -1.0;
@@ -640,7 +644,7 @@ void UavState::uplink(SlotTotals& totals) {
   for (int u = 0; u < U; ++u) {
     const int n_u = served_count_[u];
     if (n_u == 0) continue;
-    const int p = uav_point_[u];
+    const int p = dyn_.uav_point[u];
     const double* gu = gain + static_cast<size_t>(p * U + u) * I;
     double bits_u = 0.0;
     for (int k = 0; k < n_u; ++k) {
@@ -663,11 +667,11 @@ void UavState::uplink(SlotTotals& totals) {
       bits_u += bits;
       ++totals.successful;
       // Generate-at-will: a packet from the device's point, stamped with this slot.
-      carried_stamp_[u * P + ep.device_point[i]] = t;
+      dyn_.carried_stamp[u * P + ep.device_point[i]] = t;
     }
     totals.served += n_u;
     r.uav_uplink_bits[u] = bits_u;
-    carried_bits_[u] += bits_u;
+    dyn_.carried_bits[u] += bits_u;
     totals.uplink_bits += bits_u;
   }
 }
@@ -677,24 +681,24 @@ void UavState::backhaul(SlotTotals& totals) {
   const UavGame& g = *game_;
   const Config& cfg = g.config_;
   const int U = g.num_uavs_, P = g.num_points_;
-  StepRecord& r = record_;
+  StepRecord& r = dyn_.record;
   const double bh_tx_w = channel::dbm_to_w(cfg.backhaul.tx_power_dbm);
   for (int u = 0; u < U; ++u) {
-    if (!(totals.active >> u & 1u) || !(carried_bits_[u] > 0.0)) continue;
-    const double capacity_bps = g.backhaul_capacity_bps_[uav_point_[u] * U + u];
+    if (!(totals.active >> u & 1u) || !(dyn_.carried_bits[u] > 0.0)) continue;
+    const double capacity_bps = g.backhaul_capacity_bps_[dyn_.uav_point[u] * U + u];
     if (!(capacity_bps > 0.0)) continue;
-    const double bits = std::min(carried_bits_[u], capacity_bps * cfg.scenario.slot_s);
+    const double bits = std::min(dyn_.carried_bits[u], capacity_bps * cfg.scenario.slot_s);
     const double e_j = channel::backhaul_energy_j(bh_tx_w, bits, capacity_bps, cfg.scenario.slot_s);
-    carried_bits_[u] -= bits;
-    if (carried_bits_[u] < 1e-9 * bits) carried_bits_[u] = 0.0;
+    dyn_.carried_bits[u] -= bits;
+    if (dyn_.carried_bits[u] < 1e-9 * bits) dyn_.carried_bits[u] = 0.0;
     r.uav_delivered_bits[u] = bits;
     r.uav_backhaul_energy_j[u] = e_j;
     totals.delivered_bits += bits;
     totals.backhaul_j += e_j;
     // The freshest packets go first: every held stamp reaches b.
-    int* stamps = &carried_stamp_[u * P];
+    int* stamps = &dyn_.carried_stamp[u * P];
     for (int q = 0; q < P; ++q) {
-      if (stamps[q] > delivered_stamp_[q]) delivered_stamp_[q] = stamps[q];
+      if (stamps[q] > dyn_.delivered_stamp[q]) dyn_.delivered_stamp[q] = stamps[q];
       stamps[q] = -1;
     }
   }
@@ -702,12 +706,12 @@ void UavState::backhaul(SlotTotals& totals) {
 
 // Batteries: minus the slot's propulsion and backhaul energy; an emptied one is grounded.
 void UavState::drain_batteries(SlotTotals& totals) {
-  const StepRecord& r = record_;
+  const StepRecord& r = dyn_.record;
   for (int u = 0; u < game_->num_uavs_; ++u) {
     if (!(totals.active >> u & 1u)) continue;
-    battery_j_[u] -= r.uav_propulsion_energy_j[u] + r.uav_backhaul_energy_j[u];
-    if (battery_j_[u] <= 0.0) {
-      battery_j_[u] = 0.0;
+    dyn_.battery_j[u] -= r.uav_propulsion_energy_j[u] + r.uav_backhaul_energy_j[u];
+    if (dyn_.battery_j[u] <= 0.0) {
+      dyn_.battery_j[u] = 0.0;
       totals.emptied = true;
     } else {
       totals.any_alive = true;
@@ -718,16 +722,16 @@ void UavState::drain_batteries(SlotTotals& totals) {
 // 5. AoI at b (eqs. 13-14), EE (eq. 12), constraints (15)-(18), reward (eq. 19); the step
 // record and the running sums.
 double UavState::score(const SlotTotals& totals) {
-  const Episode& ep = *episode_;
+  const Episode& ep = *dyn_.episode;
   const Config& cfg = game_->config_;
   const int P = game_->num_points_;
-  const int t = t_;
-  StepRecord& r = record_;
+  const int t = dyn_.t;
+  StepRecord& r = dyn_.record;
   double aoi_sum = 0.0;
   const double inv_ref = 1.0 / cfg.mdp.aoi_ref_slots;
   for (int p = 0; p < P; ++p) {
     double a = 0.0;
-    if (ep.point_has_devices[p]) a = std::min(1.0, (t - delivered_stamp_[p]) * inv_ref);
+    if (ep.point_has_devices[p]) a = std::min(1.0, (t - dyn_.delivered_stamp[p]) * inv_ref);
     r.point_normalised_aoi[p] = a;
     aoi_sum += a;
   }
@@ -744,16 +748,16 @@ double UavState::score(const SlotTotals& totals) {
   const double alpha1 = cfg.mdp.alpha1;
   // eq. (19).
   double reward = (trajectory || energy_violated) ? -alpha1 : aoi_violated ? 0.0 : alpha1 * nee;
-  terminal_ = t >= cfg.scenario.horizon_slots || !totals.any_alive;
+  dyn_.terminal = t >= cfg.scenario.horizon_slots || !totals.any_alive;
   const int uncovered = uncovered_points();
-  if (terminal_) reward -= alpha1 * cfg.mdp.coverage_penalty_per_point * uncovered;  // (16)
+  if (dyn_.terminal) reward -= alpha1 * cfg.mdp.coverage_penalty_per_point * uncovered;  // (16)
 
   r.trajectory_violated = trajectory;
-  r.coverage_violated = terminal_ && uncovered > 0;
+  r.coverage_violated = dyn_.terminal && uncovered > 0;
   r.energy_violated = energy_violated;
   r.aoi_violated = aoi_violated;
   r.battery_emptied = totals.emptied;
-  r.final_slot = terminal_;
+  r.final_slot = dyn_.terminal;
   r.uncovered_points = uncovered;
   r.served_devices = totals.served;
   r.successful_uplinks = totals.successful;
@@ -766,19 +770,19 @@ double UavState::score(const SlotTotals& totals) {
   r.normalised_ee = nee;
   r.mean_normalised_aoi = mean_aoi;
   r.reward = reward;
-  std::copy(uav_point_.begin(), uav_point_.end(), r.uav_points.begin());
+  std::copy(dyn_.uav_point.begin(), dyn_.uav_point.end(), r.uav_points.begin());
 
-  sum_reward_ += reward;
-  sum_aoi_ += mean_aoi;
-  sum_ee_ += ee;
-  sum_nee_ += nee;
-  sum_uplink_bits_ += uplink_total;
-  sum_delivered_bits_ += delivered_total;
-  sum_energy_j_ += energy_j;
-  sum_successful_uplinks_ += totals.successful;
-  n_trajectory_ += trajectory;
-  n_energy_ += energy_violated;
-  n_aoi_ += aoi_violated;
+  dyn_.sum_reward += reward;
+  dyn_.sum_aoi += mean_aoi;
+  dyn_.sum_ee += ee;
+  dyn_.sum_nee += nee;
+  dyn_.sum_uplink_bits += uplink_total;
+  dyn_.sum_delivered_bits += delivered_total;
+  dyn_.sum_energy_j += energy_j;
+  dyn_.sum_successful_uplinks += totals.successful;
+  dyn_.n_trajectory += trajectory;
+  dyn_.n_energy += energy_violated;
+  dyn_.n_aoi += aoi_violated;
   return reward;
 }
 
@@ -795,26 +799,28 @@ void UavState::observation(std::span<float> out) const {
   auto clamp01 = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
   int k = 0;
   for (int u = 0; u < U; ++u) {
-    const scenario::Point& pt = g.graph_.points[uav_point_[u]];
+    const scenario::Point& pt = g.graph_.points[dyn_.uav_point[u]];
     out[k++] = clamp01(pt.x_m * inv_area);
     out[k++] = clamp01(pt.y_m * inv_area);
     out[k++] = clamp01(g.graph_.uav_altitudes_m[u] / h_max);
   }
   out[k++] = clamp01(g.graph_.points[kBsPoint].x_m * inv_area);
   out[k++] = clamp01(g.graph_.points[kBsPoint].y_m * inv_area);
-  out[k++] = clamp01(t_ > 0 ? sum_nee_ / t_ : 0.0);  // running normalised EE
-  out[k++] = clamp01(t_ > 0 ? sum_aoi_ / t_ : 0.0);  // running eq. (14), normalised
+  out[k++] = clamp01(dyn_.t > 0 ? dyn_.sum_nee / dyn_.t : 0.0);  // running normalised EE
+  out[k++] = clamp01(dyn_.t > 0 ? dyn_.sum_aoi / dyn_.t : 0.0);  // running eq. (14), normalised
   if (g.rich_observation_) {
     for (int p = 0; p < P; ++p) out[k++] = clamp01(normalised_aoi(p));
-    for (int p = 0; p < P; ++p) out[k++] = owner_[p] < 0 ? 0.0f : clamp01((owner_[p] + 1.0) / U);
-    for (int u = 0; u < U; ++u) out[k++] = clamp01(battery_j_[u] / g.config_.propulsion.battery_j);
-    const int n_dev_points = episode_->num_device_points;
+    for (int p = 0; p < P; ++p)
+      out[k++] = dyn_.owner[p] < 0 ? 0.0f : clamp01((dyn_.owner[p] + 1.0) / U);
+    for (int u = 0; u < U; ++u)
+      out[k++] = clamp01(dyn_.battery_j[u] / g.config_.propulsion.battery_j);
+    const int n_dev_points = dyn_.episode->num_device_points;
     for (int u = 0; u < U; ++u) {
       int held = 0;
-      for (int p = 0; p < P; ++p) held += carried_stamp_[u * P + p] >= 0;
+      for (int p = 0; p < P; ++p) held += dyn_.carried_stamp[u * P + p] >= 0;
       out[k++] = n_dev_points > 0 ? clamp01(static_cast<double>(held) / n_dev_points) : 0.0f;
     }
-    out[k++] = clamp01(static_cast<double>(t_) / sc.horizon_slots);
+    out[k++] = clamp01(static_cast<double>(dyn_.t) / sc.horizon_slots);
   }
 }
 
@@ -825,57 +831,34 @@ void UavState::copy_from(const State& other) {
   if (o == nullptr || o->game_ != game_)
     throw std::invalid_argument("UavState::copy_from: state of another game");
   if (o == this) return;
-  episode_ = o->episode_;
-  t_ = o->t_;
-  terminal_ = o->terminal_;
-  std::copy(o->uav_point_.begin(), o->uav_point_.end(), uav_point_.begin());
-  std::copy(o->uav_speed_class_.begin(), o->uav_speed_class_.end(), uav_speed_class_.begin());
-  std::copy(o->battery_j_.begin(), o->battery_j_.end(), battery_j_.begin());
-  std::copy(o->owner_.begin(), o->owner_.end(), owner_.begin());
-  std::copy(o->visitors_.begin(), o->visitors_.end(), visitors_.begin());
-  buffer_bits_.assign(o->buffer_bits_.begin(), o->buffer_bits_.end());
-  std::copy(o->carried_bits_.begin(), o->carried_bits_.end(), carried_bits_.begin());
-  std::copy(o->carried_stamp_.begin(), o->carried_stamp_.end(), carried_stamp_.begin());
-  std::copy(o->delivered_stamp_.begin(), o->delivered_stamp_.end(), delivered_stamp_.begin());
+  dyn_ = o->dyn_;
   if (served_capacity_ < o->served_capacity_) {
     served_capacity_ = o->served_capacity_;
     served_scratch_.resize(o->served_scratch_.size());
   }
-  record_ = o->record_;
-  sum_reward_ = o->sum_reward_;
-  sum_aoi_ = o->sum_aoi_;
-  sum_ee_ = o->sum_ee_;
-  sum_nee_ = o->sum_nee_;
-  sum_uplink_bits_ = o->sum_uplink_bits_;
-  sum_delivered_bits_ = o->sum_delivered_bits_;
-  sum_energy_j_ = o->sum_energy_j_;
-  sum_successful_uplinks_ = o->sum_successful_uplinks_;
-  n_trajectory_ = o->n_trajectory_;
-  n_energy_ = o->n_energy_;
-  n_aoi_ = o->n_aoi_;
 }
 
 EpisodeMetrics UavState::metrics() const {
   EpisodeMetrics m;
   const auto& cfg = game_->config_;
-  const double slots = t_;
+  const double slots = dyn_.t;
   m.slots = slots;
-  m.cumulative_reward = sum_reward_;
+  m.cumulative_reward = dyn_.sum_reward;
   m.uncovered_points = uncovered_points();
-  m.delivered_bits = sum_delivered_bits_;
-  m.energy_j = sum_energy_j_;
-  if (t_ == 0) return m;
-  m.mean_normalised_aoi = sum_aoi_ / slots;
-  m.mean_energy_efficiency_bit_per_j = sum_ee_ / slots;
-  m.mean_normalised_ee = sum_nee_ / slots;
-  m.bandwidth_efficiency_bps_per_hz = (sum_uplink_bits_ + sum_delivered_bits_) /
+  m.delivered_bits = dyn_.sum_delivered_bits;
+  m.energy_j = dyn_.sum_energy_j;
+  if (dyn_.t == 0) return m;
+  m.mean_normalised_aoi = dyn_.sum_aoi / slots;
+  m.mean_energy_efficiency_bit_per_j = dyn_.sum_ee / slots;
+  m.mean_normalised_ee = dyn_.sum_nee / slots;
+  m.bandwidth_efficiency_bps_per_hz = (dyn_.sum_uplink_bits + dyn_.sum_delivered_bits) /
                                       (slots * cfg.scenario.slot_s) /
                                       (cfg.uplink.bandwidth_hz + cfg.backhaul.bandwidth_hz);
-  const double offered = static_cast<double>(game_->num_uavs_) * episode_->num_devices * slots;
-  m.uav_resource_utilisation = offered > 0.0 ? sum_successful_uplinks_ / offered : 0.0;
-  m.trajectory_violation_fraction = n_trajectory_ / slots;
-  m.energy_violation_fraction = n_energy_ / slots;
-  m.aoi_violation_fraction = n_aoi_ / slots;
+  const double offered = static_cast<double>(game_->num_uavs_) * dyn_.episode->num_devices * slots;
+  m.uav_resource_utilisation = offered > 0.0 ? dyn_.sum_successful_uplinks / offered : 0.0;
+  m.trajectory_violation_fraction = dyn_.n_trajectory / slots;
+  m.energy_violation_fraction = dyn_.n_energy / slots;
+  m.aoi_violation_fraction = dyn_.n_aoi / slots;
   return m;
 }
 

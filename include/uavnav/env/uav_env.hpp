@@ -119,17 +119,17 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
-  std::vector<int> move_target_;               // [point * moves_per_uav + move] -> point or -1
-  std::vector<int> move_speed_id_;             // same index -> speed class (0 = loiter)
-  std::vector<double> speed_class_mps_;        // speed of each class
-  std::vector<double> flight_energy_j_;        // [prev_class * num_classes + class]
-  std::vector<double> flight_speed_mps_;       // speed after that transition
+  std::vector<int> move_target_;          // [point * moves_per_uav + move] -> point or -1
+  std::vector<int> move_speed_id_;        // same index -> speed class (0 = loiter)
+  std::vector<double> speed_class_mps_;   // speed of each class
+  std::vector<double> flight_energy_j_;   // [prev_class * num_classes + class]
+  std::vector<double> flight_speed_mps_;  // speed after that transition
   double min_flight_energy_j_ = 0.0, max_flight_energy_j_ = 0.0;  // over flight_energy_j_
-  std::vector<double> backhaul_capacity_bps_;  // [point * num_uavs + u], eq. (7)
-  std::vector<int> action_digit_;              // [joint * num_uavs + u] -> move of UAV u
-  static constexpr double kGainStepM = 0.5;    // grid of the uplink gain table
-  int gain_table_size_ = 0;                    // nodes per UAV, at 0, 0.5, 1, ... m
-  std::vector<double> gain_table_w_;           // [u * size + k]: received power at k * step
+  std::vector<double> backhaul_capacity_bps_;                     // [point * num_uavs + u], eq. (7)
+  std::vector<int> action_digit_;            // [joint * num_uavs + u] -> move of UAV u
+  static constexpr double kGainStepM = 0.5;  // grid of the uplink gain table
+  int gain_table_size_ = 0;                  // nodes per UAV, at 0, 0.5, 1, ... m
+  std::vector<double> gain_table_w_;         // [u * size + k]: received power at k * step
 };
 
 class UavState final : public State {
@@ -142,8 +142,8 @@ class UavState final : public State {
   void legal_actions_mask(std::span<std::uint8_t> mask) const override;
   bool is_legal(int joint_action) const override;
   double apply_action(int joint_action) override;
-  bool is_terminal() const override { return terminal_; }
-  int time_slot() const override { return t_; }
+  bool is_terminal() const override { return dyn_.terminal; }
+  int time_slot() const override { return dyn_.t; }
   void observation(std::span<float> out) const override;
   std::unique_ptr<State> clone() const override;
   void copy_from(const State& other) override;
@@ -151,16 +151,16 @@ class UavState final : public State {
   const UavGame& game() const { return *game_; }
   const scenario::EpisodeLayout& layout() const;
   int num_uavs() const { return game_->num_uavs_; }
-  int uav_point(int u) const { return uav_point_[u]; }
+  int uav_point(int u) const { return dyn_.uav_point[u]; }
   double uav_speed_mps(int u) const;
-  double battery_j(int u) const { return battery_j_[u]; }
-  bool uav_alive(int u) const { return battery_j_[u] > 0.0; }
+  double battery_j(int u) const { return dyn_.battery_j[u]; }
+  bool uav_alive(int u) const { return dyn_.battery_j[u] > 0.0; }
   // Legal moves of UAV u now: 0..degree(point), or only 0 when its battery is empty.
   int num_moves(int u) const;
   // First UAV to be at point p this episode (start points count), or -1. For b: the first
   // UAV at b (b is shared; (15) never applies to it).
-  int point_owner(int p) const { return owner_[p]; }
-  bool point_visited(int p) const { return owner_[p] >= 0; }
+  int point_owner(int p) const { return dyn_.owner[p]; }
+  bool point_visited(int p) const { return dyn_.owner[p] >= 0; }
   int uncovered_points() const;
   // Would this (legal) joint action violate (15)? Does not change the state.
   bool would_violate_trajectory(int joint_action) const;
@@ -168,21 +168,21 @@ class UavState final : public State {
   // one when none does (1 = in the set). What the agents (agent.action_set = "safe") and the
   // greedy baselines choose from.
   void safe_actions_mask(std::span<std::uint8_t> mask) const;
-  double device_buffer_bits(int device) const { return buffer_bits_[device]; }
+  double device_buffer_bits(int device) const { return dyn_.buffer_bits[device]; }
   int num_devices() const;
   // Devices within coverage of point p (horizontal distance <= coverage_radius_m): the only
   // ones a UAV at p can serve.
   std::span<const int> devices_in_coverage(int p) const;
   // The EE that normalises this episode's reward (eq. 19), bit/J.
   double ee_ref_bit_per_j() const;
-  double carried_bits(int u) const { return carried_bits_[u]; }
+  double carried_bits(int u) const { return dyn_.carried_bits[u]; }
   // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
-  int carried_stamp(int u, int p) const { return carried_stamp_[u * game_->num_points_ + p]; }
+  int carried_stamp(int u, int p) const { return dyn_.carried_stamp[u * game_->num_points_ + p]; }
   // Stamp of the freshest packet from p delivered to b (0 before any: AoI starts at 0).
-  int delivered_stamp(int p) const { return delivered_stamp_[p]; }
+  int delivered_stamp(int p) const { return dyn_.delivered_stamp[p]; }
   double normalised_aoi(int p) const;  // current, eq. (13) / aoi_ref_slots, capped at 1
   double mean_normalised_aoi() const;  // over points with devices, b excluded
-  const StepRecord& last_step() const { return record_; }
+  const StepRecord& last_step() const { return dyn_.record; }
   // Metrics of the slots played so far (definitions: docs/model.md).
   EpisodeMetrics metrics() const;
 
@@ -200,27 +200,33 @@ class UavState final : public State {
   double score(const SlotTotals& totals);
 
   const UavGame* game_;
-  std::shared_ptr<const Episode> episode_;
-  int t_ = 0;
-  bool terminal_ = false;
-  std::vector<int> uav_point_;
-  std::vector<int> uav_speed_class_;
-  std::vector<double> battery_j_;
-  std::vector<int> owner_;               // per point
-  std::vector<std::uint32_t> visitors_;  // per point: bit u = UAV u has been there
-  std::vector<double> buffer_bits_;      // per device
-  std::vector<double> carried_bits_;     // per UAV
-  std::vector<int> carried_stamp_;       // [u * P + p]
-  std::vector<int> delivered_stamp_;     // per point
-  int served_capacity_ = 0;              // row length of served_scratch_
-  std::vector<int> served_scratch_;      // [u * capacity + k]: device on subchannel k
-  std::vector<int> served_count_;        // per UAV
-  StepRecord record_;
-  // Running sums for metrics() and the observation.
-  double sum_reward_ = 0.0, sum_aoi_ = 0.0, sum_ee_ = 0.0, sum_nee_ = 0.0;
-  double sum_uplink_bits_ = 0.0, sum_delivered_bits_ = 0.0, sum_energy_j_ = 0.0;
-  double sum_successful_uplinks_ = 0.0;
-  int n_trajectory_ = 0, n_energy_ = 0, n_aoi_ = 0;
+  // Everything an episode changes, in one place: a copy of the state is one assignment
+  // (copy_from; the vectors keep their storage, so it does not allocate).
+  struct Dynamics {
+    std::shared_ptr<const Episode> episode;  // immutable per-episode data, shared by clones
+    int t = 0;
+    bool terminal = false;
+    std::vector<int> uav_point;
+    std::vector<int> uav_speed_class;
+    std::vector<double> battery_j;
+    std::vector<int> owner;               // per point
+    std::vector<std::uint32_t> visitors;  // per point: bit u = UAV u has been there
+    std::vector<double> buffer_bits;      // per device
+    std::vector<double> carried_bits;     // per UAV
+    std::vector<int> carried_stamp;       // [u * P + p]
+    std::vector<int> delivered_stamp;     // per point
+    StepRecord record;
+    // Running sums for metrics() and the observation.
+    double sum_reward = 0.0, sum_aoi = 0.0, sum_ee = 0.0, sum_nee = 0.0;
+    double sum_uplink_bits = 0.0, sum_delivered_bits = 0.0, sum_energy_j = 0.0;
+    double sum_successful_uplinks = 0.0;
+    int n_trajectory = 0, n_energy = 0, n_aoi = 0;
+  };
+  Dynamics dyn_;
+  // Scratch of uplink(), not state.
+  int served_capacity_ = 0;          // row length of served_scratch_
+  std::vector<int> served_scratch_;  // [u * capacity + k]: device on subchannel k
+  std::vector<int> served_count_;    // per UAV
 };
 
 }  // namespace uavnav::env
