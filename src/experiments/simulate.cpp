@@ -183,9 +183,10 @@ std::string playthrough_text(const Config& config, const std::string& policy_spe
   return out;
 }
 
-std::string simulate_report_json(const SimulateReport& report) {
+nlohmann::ordered_json simulate_report_object(const SimulateReport& report,
+                                              const std::string& command) {
   nlohmann::ordered_json j;
-  j["command"] = "simulate";
+  j["command"] = command;
   j["policy"] = report.policy;
   j["seed"] = report.seed;
   j["episodes"] = report.episodes;
@@ -213,7 +214,11 @@ std::string simulate_report_json(const SimulateReport& report) {
     }
     j["gaps"] = std::move(gaps);
   }
-  return j.dump(2) + "\n";
+  return j;
+}
+
+std::string simulate_report_json(const SimulateReport& report) {
+  return simulate_report_object(report, "simulate").dump(2) + "\n";
 }
 
 std::string simulate_report_table(const SimulateReport& report) {

@@ -389,16 +389,14 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
 }
 
 std::string evaluate_report_json(const EvaluateReport& report) {
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(simulate_report_json(report.report));
+  const nlohmann::ordered_json body = simulate_report_object(report.report, "evaluate");
   nlohmann::ordered_json out;
   out["command"] = "evaluate";
   out["model"] = report.model;
   out["algo"] = report.algo;
   out["train_seed"] = report.train_seed;
   out["train_episodes"] = report.train_episodes;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() != "command") out[it.key()] = it.value();
-  }
+  out.update(body);  // the simulate fields follow in their order ("command" is kept first)
   return out.dump(2) + "\n";
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -82,7 +83,10 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
 std::string playthrough_text(const Config& config, const std::string& policy_spec, int episodes,
                              std::uint64_t seed);
 
-// The report as JSON (fixed key order, deterministic text, trailing newline) and as a table.
+// The report as a JSON object whose first key is "command" (`evaluate` adds its own keys
+// after it), as JSON text (fixed key order, deterministic, trailing newline) and as a table.
+nlohmann::ordered_json simulate_report_object(const SimulateReport& report,
+                                              const std::string& command);
 std::string simulate_report_json(const SimulateReport& report);
 std::string simulate_report_table(const SimulateReport& report);
 
