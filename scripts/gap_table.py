@@ -29,6 +29,8 @@ def pm(v, digits):
 def row(name, report, refs):
     m = report["metrics"]
     cells = [name, pm(m["cumulative_reward"], 2), pm(m["mean_ee_bit_per_j"], 0)]
+    if "gaps" not in report:
+        return "| " + " | ".join(cells + ["n/a"] * (2 * len(refs))) + " |"
     for ref in refs:
         g = report["gaps"][ref]
         ee = g.get("mean_ee_bit_per_j_gap_percent")
@@ -63,9 +65,10 @@ def main():
     for p in POLICIES:
         reports.append((p, run_json([u, "simulate", "--policy", p, "--points", "14", "--episodes", n,
                                      "--seed", s, "--json", "--gap", "planner"])))
-    reports.append(("planner, mcts 128", run_json(
+    # No --gap here: the reference would be configured the same way (mcts too).
+    reports.append(("planner, mcts 128 iterations", run_json(
         [u, "simulate", "--policy", "planner", "--points", "14", "--episodes", n, "--seed", s,
-         "--json", "--gap", "planner", "--set", "planner.method=mcts"])))
+         "--json", "--set", "planner.method=mcts"])))
     model = out / "dqn-replay-p14"
     subprocess.run([u, "train", "--algo", "dqn-replay", "--points", "14", "--seed", s, "--quiet",
                     "--out", str(model)], check=True)
