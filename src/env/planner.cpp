@@ -135,8 +135,8 @@ double RolloutPlanner::search_mcts(const UavState& state) {
   nodes_[0].ranked = candidates_;
   nodes_[0].ranked_done = true;
   const double exploration = options_.mcts_exploration * game.config().mdp.alpha1;
-  std::vector<int> best_actions, iteration_actions;
-  std::vector<double> best_rewards, iteration_rewards;
+  std::vector<int> best_actions;
+  std::vector<double> best_rewards;
   double best_return = 0.0;
   for (int iteration = 0; iteration < options_.mcts_iterations; ++iteration) {
     path_.assign(1, 0);
