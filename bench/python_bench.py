@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Env steps/s through Python (README, docs/python.md), in one process, one thread:
-the C++ step loop alone, the single env stepped from Python, and the vector env at 1, 64 and
-256 envs. Random valid joint actions everywhere (from Python: argmax of mask x uniform noise,
+the C++ step loop alone, a NumPy implementation of the same slot (bench/numpy_env.py, checked
+against the C++ env first), the single env stepped from Python, and the vector env at 1, 64
+and 256 envs. Random valid joint actions everywhere (from Python: argmax of mask x uniform noise,
 in preallocated NumPy arrays). The paper's scenario (|P| = 14, 3 UAVs, 100 devices).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py
@@ -11,6 +12,7 @@ import time
 
 import numpy as np
 
+import numpy_env
 import uavnav
 from uavnav import _uavnav
 
@@ -47,15 +49,18 @@ def main():
     ap.add_argument("--steps", type=int, default=200000, help="env steps per measurement")
     args = ap.parse_args()
     n = args.steps
+    numpy_env.check()  # the NumPy slot must give the C++ env's rewards before it is timed
     cpp = _uavnav.cpp_steps_per_second("", [], 1, n)
+    numpy_rate = numpy_env.steps_per_second(max(1000, n // 100))
     rows = [("C++ step loop (random valid actions)", cpp),
+            ("NumPy implementation, single env (bench/numpy_env.py)", numpy_rate),
             ("single env from Python (UavRelayEnv.step)", single_env(n // 10))]
     for envs in (1, 64, 256):
         rows.append((f"VectorEnv, {envs} envs, 1 thread", vector_env(envs, max(1, n // envs))))
-    print("| loop | env steps/s | vs C++ loop |")
-    print("|---|---|---|")
+    print("| loop | env steps/s | vs the C++ loop | vs the NumPy loop |")
+    print("|---|---|---|---|")
     for name, rate in rows:
-        print(f"| {name} | {rate:,.0f} | {rate / cpp:.2f} |")
+        print(f"| {name} | {rate:,.0f} | {rate / cpp:.2f} | {rate / numpy_rate:.0f}x |")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <barrier>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -18,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "uavnav/channel/units.hpp"
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
@@ -218,6 +220,59 @@ class Env {
     out["uav_points"] = uavs;
     out["devices"] = devices;
     return out;
+  }
+
+  // Everything a reference implementation of one slot needs (bench/numpy_env.py): the
+  // scenario's tables and the current episode's, as numpy arrays and numbers.
+  py::dict tables() const {
+    const env::UavState& s = state();
+    const env::UavGame& g = scenario_.game();
+    const Config& c = scenario_.config();
+    const int U = g.num_uavs(), P = g.num_points(), M = g.moves_per_uav(), I = s.num_devices();
+    const int C = g.num_speed_classes();
+    py::array_t<int> move_target({P, M}), move_class({P, M});
+    py::array_t<double> flight({C, C}), backhaul({P, U});
+    for (int p = 0; p < P; ++p) {
+      for (int m = 0; m < M; ++m) {
+        move_target.mutable_at(p, m) = g.move_target(p, m);
+        move_class.mutable_at(p, m) = g.move_speed_class(p, m);
+      }
+      for (int u = 0; u < U; ++u) backhaul.mutable_at(p, u) = g.backhaul_capacity_bps(p, u);
+    }
+    for (int a = 0; a < C; ++a)
+      for (int b = 0; b < C; ++b) flight.mutable_at(a, b) = g.flight_energy_j(a, b);
+    const auto gain = s.episode_gain_w();
+    const auto cov = s.episode_in_coverage();
+    const auto point = s.episode_device_point();
+    py::dict d;
+    d["num_uavs"] = U;
+    d["num_points"] = P;
+    d["num_devices"] = I;
+    d["move_target"] = move_target;
+    d["move_class"] = move_class;
+    d["flight_energy_j"] = flight;
+    d["backhaul_capacity_bps"] = backhaul;
+    d["gain_w"] = py::array_t<double>({P, U, I}, gain.data());
+    d["in_coverage"] = py::array_t<std::uint8_t>({P, I}, cov.data());
+    d["device_point"] = py::array_t<int>(I, point.data());
+    std::vector<int> starts(s.layout().uav_start_points.begin(), s.layout().uav_start_points.end());
+    d["start_points"] = starts;
+    d["slot_s"] = c.scenario.slot_s;
+    d["horizon"] = c.scenario.horizon_slots;
+    d["gen_bits"] = c.data.device_rate_bps * c.scenario.slot_s;
+    d["cap_bits"] = c.data.device_buffer_bits;
+    d["battery_j"] = c.propulsion.battery_j;
+    d["noise_w"] = channel::dbm_to_w(c.uplink.noise_dbm);
+    d["sinr_threshold"] = channel::db_to_ratio(c.uplink.sinr_threshold_db);
+    d["subchannel_bandwidth_hz"] = I > 0 ? c.uplink.bandwidth_hz / I : 0.0;
+    d["backhaul_tx_w"] = channel::dbm_to_w(c.backhaul.tx_power_dbm);
+    d["alpha1"] = c.mdp.alpha1;
+    d["aoi_ref_slots"] = c.mdp.aoi_ref_slots;
+    d["aoi_threshold"] = c.mdp.aoi_threshold;
+    d["ee_threshold"] = c.mdp.ee_threshold;
+    d["coverage_penalty_per_point"] = c.mdp.coverage_penalty_per_point;
+    d["ee_ref_bit_per_j"] = s.ee_ref_bit_per_j();
+    return d;
   }
 
   const env::UavState& state() const {
@@ -482,6 +537,7 @@ PYBIND11_MODULE(_uavnav, m) {
       .def("info", &Env::step_info)
       .def("metrics", &Env::metrics)
       .def("layout", &Env::layout)
+      .def("tables", &Env::tables)
       .def_property_readonly("num_actions", [](const Env& e) { return e.scenario().num_actions(); })
       .def_property_readonly("obs_size", [](const Env& e) { return e.scenario().obs_size(); })
       .def_property_readonly("num_uavs",

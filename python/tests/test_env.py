@@ -227,3 +227,14 @@ def test_torch_example_runs_a_few_hundred_steps():
                           "--envs", "8", "--steps", "400", "--test-episodes", "2"],
                          check=True, capture_output=True, text=True, env=dict(os.environ)).stdout
     assert "torch-dqn" in out and "greedy" in out
+
+
+def test_numpy_reference_slot_equals_the_cpp_env():
+    """bench/numpy_env.py, the NumPy side of the speed ratio, is the same model."""
+    bench = pathlib.Path(__file__).resolve().parents[2] / "bench"
+    sys.path.insert(0, str(bench))
+    try:
+        import numpy_env
+    finally:
+        sys.path.remove(str(bench))
+    assert numpy_env.check(episodes=2, seed=4) <= 1e-9

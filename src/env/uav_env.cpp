@@ -445,6 +445,12 @@ std::span<const int> UavState::devices_in_coverage(int p) const {
                static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
 }
 
+std::span<const double> UavState::episode_gain_w() const { return dyn_.episode->gain_w; }
+std::span<const std::uint8_t> UavState::episode_in_coverage() const {
+  return dyn_.episode->in_coverage;
+}
+std::span<const int> UavState::episode_device_point() const { return dyn_.episode->device_point; }
+
 double UavState::ee_ref_bit_per_j() const { return dyn_.episode->ee_ref_bit_per_j; }
 
 int UavState::uncovered_points() const {

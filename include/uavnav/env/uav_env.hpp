@@ -103,6 +103,15 @@ class UavGame final : public Game {
   // transition of the flight table (eqs. 9-11): bounds for search (env/oracle.hpp).
   double min_slot_flight_energy_j() const { return min_flight_energy_j_; }
   double max_slot_flight_energy_j() const { return max_flight_energy_j_; }
+  // The flight tables (eqs. 9-11), for reference implementations (bench/numpy_env.py): the
+  // speed class of a move (0 = loiter) and the energy of one slot from class `prev` to `cls`.
+  int num_speed_classes() const { return static_cast<int>(speed_class_mps_.size()); }
+  int move_speed_class(int point, int move) const {
+    return move_speed_id_[point * moves_per_uav_ + move];
+  }
+  double flight_energy_j(int prev, int cls) const {
+    return flight_energy_j_[prev * num_speed_classes() + cls];
+  }
 
  private:
   friend class UavState;
@@ -175,6 +184,11 @@ class UavState final : public State {
   std::span<const int> devices_in_coverage(int p) const;
   // The EE that normalises this episode's reward (eq. 19), bit/J.
   double ee_ref_bit_per_j() const;
+  // This episode's precomputed uplink tables, read-only (reference implementations): received
+  // power [(p * U + u) * I + i] (eq. 3), coverage [p * I + i], and each device's point.
+  std::span<const double> episode_gain_w() const;
+  std::span<const std::uint8_t> episode_in_coverage() const;
+  std::span<const int> episode_device_point() const;
   double carried_bits(int u) const { return dyn_.carried_bits[u]; }
   // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
   int carried_stamp(int u, int p) const { return dyn_.carried_stamp[u * game_->num_points_ + p]; }
