@@ -2,6 +2,7 @@
 project's CMake (Debian's pybind11-dev and python3-numpy; no PyPI) and installs the package.
 The interpreter running pip is the one the module is built for."""
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -29,7 +30,8 @@ class CMakeBuild(build_ext):
 
 setup(
     name="uavnav",
-    version=(ROOT / "CMakeLists.txt").read_text().split("VERSION ", 1)[1].split()[0],
+    version=re.search(r"project\(uavnav VERSION ([0-9.]+)",
+                      (ROOT / "CMakeLists.txt").read_text()).group(1),
     description="UAV relay environment, baselines and agents (arXiv 2003.04816) from Python",
     packages=["uavnav"],
     ext_modules=[Extension("uavnav._uavnav", sources=[])],
