@@ -15,6 +15,14 @@ import numpy as np
 import uavnav
 
 
+def ordered_sum(values):
+    """Left-to-right sum, the order the C++ loops add in (np.sum pairs terms differently)."""
+    total = 0.0
+    for v in values:
+        total += v
+    return total
+
+
 class NumpyUavEnv:
     def __init__(self, tables):
         self.t = dict(tables)
@@ -103,9 +111,7 @@ class NumpyUavEnv:
             bits[~(bits > 0.0)] = 0.0
             got = bits > 0.0
             self.buffer[served[u]] -= bits
-            total = 0.0
-            for b in bits:  # summed in device order, as the C++ loop does
-                total += b
+            total = ordered_sum(bits)  # in device order, as the C++ loop sums
             uplink[u] = total
             successful += int(got.sum())
             pts = np.asarray(t["device_point"])[served[u][got]]
@@ -143,23 +149,9 @@ class NumpyUavEnv:
                        np.minimum(1.0, (self.slot - self.delivered_stamp) * (1.0 / t["aoi_ref_slots"])),
                        0.0)
         n_dev_points = int(self.has_devices.sum())
-        aoi_sum = 0.0
-        for a in aoi:
-            aoi_sum += a
-        mean_aoi = aoi_sum / n_dev_points if n_dev_points else 0.0
-        up_total = 0.0
-        for x in uplink:
-            up_total += x
-        del_total = 0.0
-        for x in delivered:
-            del_total += x
-        e_prop = 0.0
-        for x in prop:
-            e_prop += x
-        e_bh = 0.0
-        for x in bh_energy:
-            e_bh += x
-        energy = e_prop + e_bh
+        mean_aoi = ordered_sum(aoi) / n_dev_points if n_dev_points else 0.0
+        up_total, del_total = ordered_sum(uplink), ordered_sum(delivered)
+        energy = ordered_sum(prop) + ordered_sum(bh_energy)
         ee = (up_total + del_total) / energy if energy > 0.0 else 0.0
         nee = min(1.0, ee / t["ee_ref_bit_per_j"])
         energy_violated = nee < t["ee_threshold"] or emptied
