@@ -1,0 +1,64 @@
+// `uavnav evaluate` (Algorithm 1, step 3): a trained model on its own scenario's test
+// episodes, with the optional gaps to the references. Split from train.cpp.
+#include <string>
+#include <vector>
+
+#include "uavnav/core/config_io.hpp"
+#include "uavnav/core/error.hpp"
+#include "uavnav/core/random.hpp"
+#include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/simulate.hpp"
+#include "uavnav/experiments/train.hpp"
+#include "uavnav/rl/model_file.hpp"
+
+namespace uavnav::experiments {
+
+EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
+                        const std::vector<std::string>& gap_references) {
+  if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
+  const std::string path = model_file_path(model_dir);
+  rl::LoadedModel model = rl::load_model(path);
+  const Config config = config_from_toml(model.meta.config_toml, path);
+  const env::UavGame game(config, model.meta.seed);
+  check_model_fits(model.meta, game, path);
+  EvaluateReport out;
+  out.model = path;
+  out.algo = model.meta.algo;
+  out.train_seed = model.meta.seed;
+  out.train_episodes = model.meta.episodes;
+  for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
+  ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo);
+  SimulateReport& r = out.report;
+  r.policy = out.algo;
+  r.seed = seed;
+  r.episodes = episodes;
+  r.num_points = game.num_points();
+  r.num_uavs = game.num_uavs();
+  r.horizon_slots = game.horizon_slots();
+  const auto played = run_episodes(game, policy, episodes, seed, Stream::kTestEpisode);
+  r.metrics = summarise(played);
+  r.gaps = reference_gaps(game, played, gap_references, seed);
+  return out;
+}
+
+std::string evaluate_report_json(const EvaluateReport& report) {
+  const nlohmann::ordered_json body = simulate_report_object(report.report, "evaluate");
+  nlohmann::ordered_json out;
+  out["command"] = "evaluate";
+  out["model"] = report.model;
+  out["algo"] = report.algo;
+  out["train_seed"] = report.train_seed;
+  out["train_episodes"] = report.train_episodes;
+  out.update(body);  // the simulate fields follow in their order ("command" is kept first)
+  return out.dump(2) + "\n";
+}
+
+std::string evaluate_report_table(const EvaluateReport& report) {
+  return "model " + report.model + " (" + report.algo + ", trained " +
+         std::to_string(report.train_episodes) + " episodes, seed " +
+         std::to_string(report.train_seed) + "); test seed " + std::to_string(report.report.seed) +
+         "\n" + simulate_report_table(report.report);
+}
+
+}  // namespace uavnav::experiments
