@@ -117,8 +117,7 @@ class Scenario {
  public:
   Scenario(const std::string& config_path, const std::vector<std::string>& overrides,
            std::uint64_t seed, const std::string& obs_mode)
-      : config_(make_config(config_path, overrides)),
-        game_(std::make_shared<env::UavGame>(config_, seed)),
+      : game_(std::make_shared<env::UavGame>(make_config(config_path, overrides), seed)),
         seed_(seed),
         mode_(parse_obs_mode(obs_mode)) {
     obs_size_ = mode_ == ObsMode::kAgent
@@ -131,10 +130,9 @@ class Scenario {
   ObsMode mode() const { return mode_; }
   int obs_size() const { return obs_size_; }
   int num_actions() const { return game_->num_distinct_actions(); }
-  const Config& config() const { return config_; }
+  const Config& config() const { return game_->config(); }
 
  private:
-  Config config_;
   std::shared_ptr<env::UavGame> game_;
   std::uint64_t seed_;
   ObsMode mode_;
@@ -294,10 +292,10 @@ class Pool {
  public:
   explicit Pool(int threads) : threads_(std::max(1, threads)), start_(threads_), done_(threads_) {
     for (int w = 1; w < threads_; ++w) {
-      workers_.emplace_back([this, w](std::stop_token stop) {
+      workers_.emplace_back([this, w] {
         for (;;) {
           start_.arrive_and_wait();
-          if (stop.stop_requested() || quit_) return;
+          if (quit_) return;
           run_chunk(w);
           done_.arrive_and_wait();
         }
@@ -306,7 +304,6 @@ class Pool {
   }
   ~Pool() {
     quit_ = true;
-    for (auto& w : workers_) w.request_stop();
     if (threads_ > 1) start_.arrive_and_wait();
   }
   void run(std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {

@@ -18,17 +18,18 @@ class Policy:
 
     def __init__(self, spec, env=None):
         self.spec = str(spec)
+        self.name = self.spec
         self._env_core = None
         self._core = None
         if env is not None:
             self._bind(env)
-            self.name = self._core.name
 
     def _bind(self, env):
         if not isinstance(env, UavRelayEnv):
             raise ValueError("env: expected a uavnav.UavRelayEnv")
         self._core = _uavnav.Policy(self.spec, env._core)
         self._env_core = env._core
+        self.name = self._core.name
 
     def __call__(self, env):
         if self._core is None or env._core is not self._env_core:
