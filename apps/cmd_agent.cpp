@@ -56,8 +56,10 @@ void register_agent_commands(CLI::App& app) {
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand(
       "train", "Train a DQN agent (Algorithm 1, step 2) and write a model directory");
-  train->add_option("--algo", t->algo, "dqn-replay (the paper's proposal) | dqn (its baseline)")
-      ->check(CLI::IsMember({"dqn-replay", "dqn"}))
+  train->add_option("--algo", t->algo,
+                    "dqn-replay (the paper's proposal) | dqn (its baseline) | uavnav (Double DQN, "
+                    "dueling, n-step, prioritized replay; section [agent_uavnav])")
+      ->check(CLI::IsMember({"dqn-replay", "dqn", "uavnav"}))
       ->capture_default_str();
   train->add_option("--points", t->points, "|P|: overrides scenario.num_points")
       ->check(CLI::Range(2, 1000));

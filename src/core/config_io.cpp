@@ -15,6 +15,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -91,7 +92,8 @@ constexpr Section kSections[] = {
     {"propulsion", "fixed-wing propulsion energy (eqs. 9-11)"},
     {"data", "device data generation and buffers"},
     {"mdp", "constraints, normalisation and reward (Sec. V)"},
-    {"agent", "DQN network and training (Sec. VI)"},
+    {"agent", "DQN network and training of the paper's agents, dqn-replay and dqn (Sec. VI)"},
+    {"agent_uavnav", "the uavnav agent: DQN with the components chosen on tuning seeds"},
     {"baseline", "policies without learning: greedy (Sec. VI), patrol"},
     {"planner", "the rollout planner, a reference policy (docs/planner.md)"},
     {"oracle", "the hindsight oracle, an exact bound on small instances (docs/planner.md)"},
@@ -100,6 +102,59 @@ constexpr Section kSections[] = {
 // The key string and the accessor come from one spelling, so they cannot disagree.
 #define UAVNAV_KEY(section, name) \
 #section "." #name, [](Config & c) -> auto& { return c.section.name; }
+
+// The keys of an agent section; [agent] (the paper's agents) and [agent_uavnav] share them.
+#define UAVNAV_AGENT_ENTRIES(section) \
+      {UAVNAV_KEY(section, hidden_layers), closed(1, 16), \
+       "fully connected hidden layers (Sec. VI: 2)"}, \
+      {UAVNAV_KEY(section, hidden_units), closed(1, 4096), "units per hidden layer (Sec. VI: 100)"}, \
+      {UAVNAV_KEY(section, gamma), closed(0, 1), "discount factor (Table II: 0.7)"}, \
+      {UAVNAV_KEY(section, optimizer), {"adam", "sgd"}, "optimiser"}, \
+      {UAVNAV_KEY(section, learning_rate), open_closed(0, 10), "optimiser step size"}, \
+      {UAVNAV_KEY(section, momentum), closed_open(0, 1), "SGD momentum (sgd only)"}, \
+      {UAVNAV_KEY(section, loss), {"huber", "mse"}, "temporal-difference loss"}, \
+      {UAVNAV_KEY(section, replay_capacity), closed(1, 1e7), \
+       "M, replay memory size, transitions (Sec. VI: 200)"}, \
+      {UAVNAV_KEY(section, batch_size), closed(1, 65536), "transitions per update"}, \
+      {UAVNAV_KEY(section, target_sync_steps), closed(1, 1e7), \
+       "updates between copies of the online network to the target network"}, \
+      {UAVNAV_KEY(section, epsilon_start), closed(0, 1), "initial exploration probability"}, \
+      {UAVNAV_KEY(section, epsilon_end), closed(0, 1), "final exploration probability"}, \
+      {UAVNAV_KEY(section, epsilon_decay_episodes), closed(0, 1e7), \
+       "episodes of linear decay from epsilon_start to epsilon_end"}, \
+      {UAVNAV_KEY(section, epsilon_decay_max_fraction), closed(0, 1), \
+       "the decay is at most this fraction of agent.train_episodes (so a short budget still " \
+       "ends exploiting); 0 = no cap"}, \
+      {UAVNAV_KEY(section, train_episodes), closed(0, 1e7), "default training budget, episodes"}, \
+      {UAVNAV_KEY(section, learn_start_steps), closed(0, 1e9), \
+       "transitions collected before the first update"}, \
+      {UAVNAV_KEY(section, action_set), \
+       {"safe", "valid"}, \
+       "moves the agent chooses from: safe (valid and keeping (15)) or valid (all valid moves)"}, \
+      {UAVNAV_KEY(section, reward_shaping), \
+       {"coverage", "none"}, \
+       "coverage: the (16) penalty credited when a point is covered; none: as in the paper"}, \
+      {UAVNAV_KEY(section, features), \
+       {"moves", "env"}, \
+       "network input: moves (observation plus per-(UAV, move) features) or env (observation)"}, \
+      {UAVNAV_KEY(section, target), {"max", "double"}, \
+       "bootstrap: max (eq. 25, max over a' under the target network) or double (argmax under " \
+       "the online network, valued by the target network; van Hasselt et al. 2016)"}, \
+      {UAVNAV_KEY(section, head), {"joint", "dueling", "branching"}, \
+       "output layer: joint (one Q per joint action, Sec. VI), dueling (V + A - mean A) or " \
+       "branching (one dueling branch per UAV over its moves; Tavakoli et al. 2018)"}, \
+      {UAVNAV_KEY(section, n_step), closed(1, 1000), \
+       "n of the n-step return sum_k gamma^k R_{t+k} + gamma^n v(s_{t+n}) (1: eq. 25)"}, \
+      {UAVNAV_KEY(section, replay), {"uniform", "prioritized"}, \
+       "minibatch draw: uniform (eq. 27) or prioritized (proportional to |TD error|^alpha, " \
+       "with importance weights; Schaul et al. 2016)"}, \
+      {UAVNAV_KEY(section, priority_alpha), closed(0, 1), \
+       "prioritized: exponent alpha of P(i) ~ p_i^alpha (0 = uniform)"}, \
+      {UAVNAV_KEY(section, priority_beta_start), closed(0, 1), \
+       "prioritized: importance-weight exponent at the first episode, annealed linearly to 1 " \
+       "at the last"}, \
+      {UAVNAV_KEY(section, priority_epsilon), open_closed(0, 1e6), \
+       "prioritized: p_i = |TD error_i| + this, so no transition is never drawn"}
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> kEntries = {
@@ -186,39 +241,9 @@ const std::vector<Entry>& entries() {
       {UAVNAV_KEY(mdp, observation),
        {"rich", "paper"},
        "agent state: rich (adds per-point AoI, loads, battery) or paper (Sec. V-A)"},
-      // agent
-      {UAVNAV_KEY(agent, hidden_layers), closed(1, 16),
-       "fully connected hidden layers (Sec. VI: 2)"},
-      {UAVNAV_KEY(agent, hidden_units), closed(1, 4096), "units per hidden layer (Sec. VI: 100)"},
-      {UAVNAV_KEY(agent, gamma), closed(0, 1), "discount factor (Table II: 0.7)"},
-      {UAVNAV_KEY(agent, optimizer), {"adam", "sgd"}, "optimiser"},
-      {UAVNAV_KEY(agent, learning_rate), open_closed(0, 10), "optimiser step size"},
-      {UAVNAV_KEY(agent, momentum), closed_open(0, 1), "SGD momentum (sgd only)"},
-      {UAVNAV_KEY(agent, loss), {"huber", "mse"}, "temporal-difference loss"},
-      {UAVNAV_KEY(agent, replay_capacity), closed(1, 1e7),
-       "M, replay memory size, transitions (Sec. VI: 200)"},
-      {UAVNAV_KEY(agent, batch_size), closed(1, 65536), "transitions per update"},
-      {UAVNAV_KEY(agent, target_sync_steps), closed(1, 1e7),
-       "updates between copies of the online network to the target network"},
-      {UAVNAV_KEY(agent, epsilon_start), closed(0, 1), "initial exploration probability"},
-      {UAVNAV_KEY(agent, epsilon_end), closed(0, 1), "final exploration probability"},
-      {UAVNAV_KEY(agent, epsilon_decay_episodes), closed(0, 1e7),
-       "episodes of linear decay from epsilon_start to epsilon_end"},
-      {UAVNAV_KEY(agent, epsilon_decay_max_fraction), closed(0, 1),
-       "the decay is at most this fraction of agent.train_episodes (so a short budget still "
-       "ends exploiting); 0 = no cap"},
-      {UAVNAV_KEY(agent, train_episodes), closed(0, 1e7), "default training budget, episodes"},
-      {UAVNAV_KEY(agent, learn_start_steps), closed(0, 1e9),
-       "transitions collected before the first update"},
-      {UAVNAV_KEY(agent, action_set),
-       {"safe", "valid"},
-       "moves the agent chooses from: safe (valid and keeping (15)) or valid (all valid moves)"},
-      {UAVNAV_KEY(agent, reward_shaping),
-       {"coverage", "none"},
-       "coverage: the (16) penalty credited when a point is covered; none: as in the paper"},
-      {UAVNAV_KEY(agent, features),
-       {"moves", "env"},
-       "network input: moves (observation plus per-(UAV, move) features) or env (observation)"},
+      // agent, agent_uavnav
+      UAVNAV_AGENT_ENTRIES(agent),
+      UAVNAV_AGENT_ENTRIES(agent_uavnav),
       // baseline
       {UAVNAV_KEY(baseline, greedy_tie_break),
        {"ee", "random", "first"},
@@ -251,6 +276,7 @@ const std::vector<Entry>& entries() {
   return kEntries;
 }
 
+#undef UAVNAV_AGENT_ENTRIES
 #undef UAVNAV_KEY
 
 const Entry* find_entry(std::string_view key) {
@@ -314,7 +340,7 @@ std::string printable(std::string_view text, std::size_t max_len = 80) {
   return out;
 }
 
-std::string quote_text(std::string_view text) { return "\"" + printable(text) + "\""; }
+std::string quote_text(std::string_view text) { return std::string("\"") + printable(text) + "\""; }
 
 // A TOML basic string (our strings are choices, but escape anyway).
 std::string toml_string(std::string_view text) {
@@ -358,7 +384,9 @@ std::string allowed_text(const Entry& e) {
     std::string s = "one of";
     for (std::size_t i = 0; i < e.choices.size(); ++i) {
       s += (i == 0 ? " " : ", ");
-      s += "\"" + std::string(e.choices[i]) + "\"";
+      s += '"';
+      s += e.choices[i];
+      s += '"';
     }
     return s;
   }
@@ -731,16 +759,18 @@ void check_combinations(const Config& c) {
             ", propulsion.max_speed_mps = " + num(c.propulsion.max_speed_mps),
         "the loiter speed (k2 / (3 k1))^(1/4) = " + num(loiter_mps) + " m/s exceeds max_speed_mps");
   }
-  const AgentConfig& a = c.agent;
-  if (a.batch_size > a.replay_capacity) {
-    inconsistent("agent.batch_size = " + std::to_string(a.batch_size) +
-                     ", agent.replay_capacity = " + std::to_string(a.replay_capacity),
-                 "need batch_size <= replay_capacity");
-  }
-  if (a.epsilon_end > a.epsilon_start) {
-    inconsistent("agent.epsilon_end = " + num(a.epsilon_end) +
-                     ", agent.epsilon_start = " + num(a.epsilon_start),
-                 "exploration decays: need epsilon_end <= epsilon_start");
+  for (const auto& [section, a] : {std::pair<std::string, const AgentConfig&>{"agent", c.agent},
+                                   {"agent_uavnav", c.agent_uavnav}}) {
+    if (a.batch_size > a.replay_capacity) {
+      inconsistent(section + ".batch_size = " + std::to_string(a.batch_size) + ", " + section +
+                       ".replay_capacity = " + std::to_string(a.replay_capacity),
+                   "need batch_size <= replay_capacity");
+    }
+    if (a.epsilon_end > a.epsilon_start) {
+      inconsistent(section + ".epsilon_end = " + num(a.epsilon_end) + ", " + section +
+                       ".epsilon_start = " + num(a.epsilon_start),
+                   "exploration decays: need epsilon_end <= epsilon_start");
+    }
   }
 }
 

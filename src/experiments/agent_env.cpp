@@ -136,12 +136,18 @@ void AgentGame::reset(env::State& state, std::uint64_t episode_seed) const {
   game_.reset(dynamic_cast<AgentState&>(state).base(), episode_seed);
 }
 
-ModelPolicy::ModelPolicy(rl::Mlp net, AgentView view, std::string name)
+ModelPolicy::ModelPolicy(rl::Mlp net, AgentView view, std::string name, rl::QHead head)
     : net_(std::move(net)),
       view_(view),
       name_(std::move(name)),
       ws_(net_, 1),
-      mask_(net_.output_size()) {}
+      head_(std::move(head)),
+      mask_(head_.num_actions()),
+      scratch_(head_.num_actions()) {
+  if (net_.output_size() != head_.output_size()) {
+    throw std::invalid_argument("ModelPolicy: network outputs do not fit the head");
+  }
+}
 
 int ModelPolicy::select_action(const env::State& state) {
   const auto* agent_state = dynamic_cast<const AgentState*>(&state);
@@ -150,7 +156,7 @@ int ModelPolicy::select_action(const env::State& state) {
   agent_observation(uav, view_.features, std::span<float>(ws_.input().data(), net_.input_size()));
   agent_action_mask(uav, view_.action_set, mask_);
   rl::forward(net_, ws_, 1);
-  const int a = rl::masked_argmax(ws_.output().data(), mask_);
+  const int a = head_.best_action(ws_.output().data(), mask_, scratch_.data(), nullptr);
   if (a < 0) throw std::invalid_argument("ModelPolicy: no valid action");
   return a;
 }

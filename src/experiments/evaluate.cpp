@@ -28,7 +28,9 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.train_seed = model.meta.seed;
   out.train_episodes = model.meta.episodes;
   for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
-  ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo);
+  rl::QHead head = model_head(model.meta, game, path);
+  ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo,
+                     std::move(head));
   SimulateReport& r = out.report;
   r.policy = out.algo;
   r.seed = seed;

@@ -112,7 +112,7 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 std::vector<std::string> known_algorithms() {
-  std::vector<std::string> names = {"dqn-replay", "dqn"};
+  std::vector<std::string> names = {"dqn-replay", "dqn", "uavnav"};
   for (const auto& b : env::baseline_policy_names()) names.push_back(b);
   names.push_back("planner");
   names.push_back("oracle");
@@ -151,7 +151,7 @@ Claim read_claim(const toml::table& t, const ExperimentSpec& spec, const std::st
 }  // namespace
 
 bool is_learning_algorithm(const std::string& algorithm) {
-  return algorithm == "dqn-replay" || algorithm == "dqn";
+  return algorithm == "dqn-replay" || algorithm == "dqn" || algorithm == "uavnav";
 }
 
 bool is_reference_algorithm(const std::string& algorithm) {
@@ -381,14 +381,18 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
   std::vector<JobSpec> jobs;
   for (double value : spec.values) {
     const Config config = point_config(spec, value, extra_overrides);
-    // A job's key covers the sections its algorithm reads: an agent ignores [planner], a
-    // baseline [agent] too, the planner [agent].
+    // A job's key covers the sections its algorithm reads: the paper's agents [agent], the
+    // uavnav agent [agent_uavnav], the planner [planner], none of them the others' sections.
     Config reads = config;
     reads.planner = PlannerConfig{};
     reads.oracle = OracleConfig{};
+    reads.agent_uavnav = uavnav_agent_defaults();
     const std::string agent_config_text = config_to_toml(reads);
     reads.agent = AgentConfig{};
     const std::string baseline_config_text = config_to_toml(reads);
+    reads.agent_uavnav = config.agent_uavnav;
+    const std::string uavnav_config_text = config_to_toml(reads);
+    reads.agent_uavnav = uavnav_agent_defaults();
     reads.planner = config.planner;
     const std::string planner_config_text = config_to_toml(reads);
     for (const auto& algorithm : spec.algorithms) {
@@ -398,12 +402,18 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         job.config = config;
         job.seed_index = s;
         job.seed = base_seed + static_cast<std::uint64_t>(s);
-        job.train_episodes = is_learning_algorithm(algorithm) ? budget.train_episodes : 0;
+        // The paper's agents train for the experiment's budget; the uavnav agent for its own
+        // (agent_uavnav.train_episodes), except under --quick, a smoke test of the pipeline.
+        job.train_episodes = !is_learning_algorithm(algorithm) ? 0
+                             : algorithm == "uavnav" && !quick
+                                 ? config.agent_uavnav.train_episodes
+                                 : budget.train_episodes;
         job.test_episodes = budget.test_episodes;
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity =
-            (is_learning_algorithm(algorithm) ? agent_config_text
+            (algorithm == "uavnav"                ? uavnav_config_text
+             : is_learning_algorithm(algorithm)   ? agent_config_text
              : is_reference_algorithm(algorithm) ? planner_config_text
                                                  : baseline_config_text) +
             "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +

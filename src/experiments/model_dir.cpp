@@ -42,9 +42,10 @@ std::uint64_t graph_fingerprint(const scenario::TrajectoryGraph& g) {
 
 }  // namespace
 
-nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed) {
+nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
+                            std::uint64_t graph_seed) {
   const Config& c = game.config();
-  const AgentView view = agent_view(c.agent);
+  const AgentView view = agent_view(agent);
   return {{"env", "uav"},
           {"observation", c.mdp.observation},
           {"env_observation_size", game.observation_size()},
@@ -53,15 +54,16 @@ nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed) 
                ? "per UAV (x, y, h); b (x, y); running EE; running AoI; per point AoI; per "
                  "point owner; per UAV battery; per UAV carried share; t/T"
                : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
-          {"features", c.agent.features},
+          {"features", agent.features},
           {"feature_fields",
            view.features == Features::kMoves
                ? "then per UAV u, per move k: exists, data waiting at the target, target AoI, "
                  "target unvisited, target is b, link length / (v_max slot)"
                : "none"},
           {"agent_observation_size", agent_observation_size(game, view.features)},
-          {"action_set", c.agent.action_set},
-          {"reward_shaping", c.agent.reward_shaping},
+          {"action_set", agent.action_set},
+          {"reward_shaping", agent.reward_shaping},
+          {"head", agent.head},
           {"num_uavs", game.num_uavs()},
           {"num_points", game.num_points()},
           {"max_degree", c.scenario.max_degree},
@@ -95,7 +97,7 @@ AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
 
 void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
                       const std::string& source) {
-  const nlohmann::json want = model_layout(game, 0);
+  const nlohmann::json want = model_layout(game, game.config().agent, 0);
   const nlohmann::json& have = meta.layout;
   auto describe = [](const nlohmann::json& j) {
     return "|P| = " + j.value("num_points", nlohmann::json()).dump() +
@@ -113,13 +115,26 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
   }
   const AgentView view = model_view(meta, source);
   if (meta.layer_sizes.front() != agent_observation_size(game, view.features) ||
-      meta.layer_sizes.back() != game.num_distinct_actions()) {
+      meta.layer_sizes.back() != model_head(meta, game, source).output_size()) {
     throw InputError("model '" + source + "': network shape does not fit this scenario");
   }
   if (have.value("graph_fingerprint", std::string()) != want["graph_fingerprint"]) {
     throw InputError("model '" + source + "' was trained on the trajectory graph of seed " +
                      have.value("graph_seed", nlohmann::json()).dump() +
                      "; this scenario's graph differs (use that --seed and the model's config)");
+  }
+}
+
+rl::QHead model_head(const rl::ModelMeta& meta, const env::Game& game, const std::string& source) {
+  // Models written before agent.head existed have none in their layout: the joint head.
+  const std::string name =
+      meta.layout.is_object() && meta.layout.contains("head") && meta.layout["head"].is_string()
+          ? meta.layout["head"].get<std::string>()
+          : std::string("joint");
+  try {
+    return rl::QHead(rl::parse_head(name), game.action_factors());
+  } catch (const ConfigError& e) {
+    throw InputError("model '" + source + "': " + e.what());
   }
 }
 
@@ -140,23 +155,25 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
   check_model_fits(model.meta, game, path);
   // The model fixes its [agent] section: a key the user set (differs from the default) to a
   // value other than the model's would be silently ignored, so it is refused.
-  const nlohmann::json mine = config_to_json(game.config())["agent"];
-  const nlohmann::json defaults = config_to_json(Config{})["agent"];
+  const std::string section = rl::agent_section(rl::parse_algo(model.meta.algo));
+  const nlohmann::json mine = config_to_json(game.config())[section];
+  const nlohmann::json defaults = config_to_json(Config{})[section];
   const nlohmann::json trained =
-      config_to_json(config_from_toml(model.meta.config_toml, path))["agent"];
+      config_to_json(config_from_toml(model.meta.config_toml, path))[section];
   std::string ignored;
   for (auto it = mine.begin(); it != mine.end(); ++it) {
     if (*it != defaults[it.key()] && *it != trained[it.key()]) {
-      ignored += (ignored.empty() ? "" : ", ") + std::string("agent.") + it.key() + " = " +
+      ignored += (ignored.empty() ? "" : ", ") + section + "." + it.key() + " = " +
                  it->dump() + " (the model's: " + trained[it.key()].dump() + ")";
     }
   }
   if (!ignored.empty()) {
-    throw ConfigError("--policy '" + dir_or_file + "': the model fixes its [agent] settings, so " +
-                      ignored + " would be ignored; remove them");
+    throw ConfigError("--policy '" + dir_or_file + "': the model fixes its [" + section +
+                      "] settings, so " + ignored + " would be ignored; remove them");
   }
+  rl::QHead head = model_head(model.meta, game, path);
   return std::make_unique<ModelPolicy>(std::move(model.net), model_view(model.meta, path),
-                                       model.meta.algo);
+                                       model.meta.algo, std::move(head));
 }
 
 }  // namespace uavnav::experiments

@@ -58,8 +58,8 @@ constexpr int kCurvePoints = 10;
 
 // Mean eq. (19) return of the network acting greedily on the first test episodes.
 double curve_return(const env::UavGame& game, const rl::Mlp& net, const AgentView& view,
-                    const std::string& name, std::uint64_t seed) {
-  ModelPolicy policy(net, view, name);
+                    const rl::QHead& head, const std::string& name, std::uint64_t seed) {
+  ModelPolicy policy(net, view, name, head);
   double sum = 0.0;
   for (const auto& m : run_episodes(game, policy, kCurveEpisodes, seed)) sum += m.cumulative_reward;
   return sum / kCurveEpisodes;
@@ -70,23 +70,24 @@ double curve_return(const env::UavGame& game, const rl::Mlp& net, const AgentVie
 // the test-return curve.
 std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec& job,
                                          nlohmann::json* curve) {
-  AgentTraining training(game, job.algorithm, job.config.agent, job.train_episodes, job.seed);
+  AgentTraining training(game, job.algorithm, job.train_episodes, job.seed);
   rl::DqnAgent& agent = training.agent();
   const AgentView& view = training.view();
   const int every = std::max(1, job.train_episodes / kCurvePoints);
   *curve = nlohmann::json::array();
   curve->push_back(
       {{"episode", 0},
-       {"test_return", curve_return(game, agent.online(), view, job.algorithm, job.seed)}});
+       {"test_return", curve_return(game, agent.online(), view, agent.head(), job.algorithm, job.seed)}});
   for (int e = 0; e < job.train_episodes; ++e) {
     training.run_episode(e);
     if ((e + 1) % every == 0 || e + 1 == job.train_episodes) {
       curve->push_back(
           {{"episode", e + 1},
-           {"test_return", curve_return(game, agent.online(), view, job.algorithm, job.seed)}});
+           {"test_return",
+            curve_return(game, agent.online(), view, agent.head(), job.algorithm, job.seed)}});
     }
   }
-  return std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm);
+  return std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm, agent.head());
 }
 
 }  // namespace
@@ -99,7 +100,7 @@ nlohmann::json run_reproduction_job(const JobSpec& job) {
   result["seed"] = job.seed;
   result["test_episodes"] = job.test_episodes;
   std::unique_ptr<env::Policy> policy;
-  if (job.algorithm == "dqn-replay" || job.algorithm == "dqn") {
+  if (is_learning_algorithm(job.algorithm)) {
     nlohmann::json curve;
     policy = train_agent(game, job, &curve);
     result["train_episodes"] = job.train_episodes;

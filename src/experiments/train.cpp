@@ -40,6 +40,7 @@ std::string csv_row(const rl::EpisodeStats& s, const env::EpisodeMetrics& m) {
 // larger --episodes still matches its checkpoint.
 std::string config_key(Config config) {
   config.agent.train_episodes = 1;
+  config.agent_uavnav.train_episodes = 1;
   return config_to_toml(config);
 }
 
@@ -94,17 +95,17 @@ std::string join(const std::vector<std::string>& lines) {
 
 }  // namespace
 
-AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo,
-                             const AgentConfig& config, int episodes, std::uint64_t seed)
+AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, int episodes,
+                             std::uint64_t seed)
     : config_([&] {
-        AgentConfig c = config;
+        AgentConfig c = rl::agent_config(game.config(), rl::parse_algo(algo));
         c.train_episodes = episodes;
         return c;
       }()),
       view_(agent_view(config_)),
       agent_game_(game, view_),
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
-             game.num_distinct_actions(), seed),
+             game.num_distinct_actions(), seed, agent_game_.action_factors()),
       trainer_(agent_game_, agent_, seed) {}
 
 const env::UavState& AgentTraining::state() const {
@@ -116,23 +117,24 @@ TrainResult train(const TrainOptions& o) {
   const rl::Algo algo = rl::parse_algo(o.algo);
   if (o.out_dir.empty()) throw ConfigError("--out: a directory is required");
   Config config = o.config;
-  const int episodes = o.episodes > 0 ? o.episodes : config.agent.train_episodes;
+  AgentConfig& agent_section = algo == rl::Algo::kUavnav ? config.agent_uavnav : config.agent;
+  const int episodes = o.episodes > 0 ? o.episodes : agent_section.train_episodes;
   if (episodes < 1) throw ConfigError("--episodes must be >= 1");
   if (o.checkpoint_every < 1) throw ConfigError("--checkpoint-every must be >= 1");
-  config.agent.train_episodes = episodes;
+  agent_section.train_episodes = episodes;
   validate_config(config);
-  rl::validate_agent_config(config.agent);
+  rl::validate_agent_config(agent_section);
 
   const fs::path dir(o.out_dir);
   const DirectoryLock lock(o.out_dir);  // one writer per model directory
   remove_stale_temp_files(o.out_dir);
   const env::UavGame game(config, o.seed);
-  AgentTraining training(game, o.algo, config.agent, episodes, o.seed);
+  AgentTraining training(game, o.algo, episodes, o.seed);
   rl::DqnAgent& agent = training.agent();
   rl::ModelMeta meta;
   meta.algo = rl::algo_name(algo);
   meta.layer_sizes = agent.online().layer_sizes();
-  meta.layout = model_layout(game, o.seed);
+  meta.layout = model_layout(game, agent_section, o.seed);
   meta.config_toml = config_to_toml(config);
   meta.seed = o.seed;
 

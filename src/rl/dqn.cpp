@@ -11,10 +11,40 @@ namespace uavnav::rl {
 Algo parse_algo(const std::string& name) {
   if (name == "dqn-replay") return Algo::kDqnReplay;
   if (name == "dqn") return Algo::kDqn;
-  throw ConfigError("--algo '" + name + "': allowed values are 'dqn-replay' and 'dqn'");
+  if (name == "uavnav") return Algo::kUavnav;
+  throw ConfigError("--algo '" + name + "': allowed values are 'dqn-replay', 'dqn' and 'uavnav'");
 }
 
-std::string algo_name(Algo algo) { return algo == Algo::kDqnReplay ? "dqn-replay" : "dqn"; }
+std::string algo_name(Algo algo) {
+  switch (algo) {
+    case Algo::kDqnReplay:
+      return "dqn-replay";
+    case Algo::kDqn:
+      return "dqn";
+    case Algo::kUavnav:
+      return "uavnav";
+  }
+  return "dqn-replay";
+}
+
+const AgentConfig& agent_config(const Config& config, Algo algo) {
+  return algo == Algo::kUavnav ? config.agent_uavnav : config.agent;
+}
+
+std::string agent_section(Algo algo) { return algo == Algo::kUavnav ? "agent_uavnav" : "agent"; }
+
+TargetKind parse_target(const std::string& name) {
+  if (name == "max") return TargetKind::kMax;
+  if (name == "double") return TargetKind::kDouble;
+  throw ConfigError("agent.target = '" + name + "': allowed values are 'max' and 'double'");
+}
+
+ReplayKind parse_replay(const std::string& name) {
+  if (name == "uniform") return ReplayKind::kUniform;
+  if (name == "prioritized") return ReplayKind::kPrioritized;
+  throw ConfigError("agent.replay = '" + name +
+                    "': allowed values are 'uniform' and 'prioritized'");
+}
 
 namespace {
 [[noreturn]] void bad(const std::string& key, const std::string& value,
@@ -48,10 +78,21 @@ void validate_agent_config(const AgentConfig& c) {
   if (c.train_episodes < 0) bad("train_episodes", std::to_string(c.train_episodes), ">= 0");
   if (c.learn_start_steps < 0)
     bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 0");
+  (void)parse_target(c.target);
+  (void)parse_head(c.head);
+  (void)parse_replay(c.replay);
+  if (c.n_step < 1 || c.n_step > 1000) bad("n_step", std::to_string(c.n_step), "in [1, 1000]");
+  if (!(c.priority_alpha >= 0.0 && c.priority_alpha <= 1.0))
+    bad("priority_alpha", std::to_string(c.priority_alpha), "in [0, 1]");
+  if (!(c.priority_beta_start >= 0.0 && c.priority_beta_start <= 1.0))
+    bad("priority_beta_start", std::to_string(c.priority_beta_start), "in [0, 1]");
+  if (!(c.priority_epsilon > 0.0 && std::isfinite(c.priority_epsilon)))
+    bad("priority_epsilon", std::to_string(c.priority_epsilon), "> 0");
 }
 
 std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size, int num_actions) {
-  const std::vector<int> shape = network_shape(c, obs_size, num_actions);
+  // The joint head is the largest (dueling adds one output, branching needs fewer).
+  const std::vector<int> shape = network_shape(c, obs_size, num_actions + 1);
   std::uint64_t params = 0, widest = 0;
   for (std::size_t l = 1; l < shape.size(); ++l) {
     params += static_cast<std::uint64_t>(shape[l - 1]) * shape[l] + shape[l];
@@ -64,8 +105,9 @@ std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size
   // column; per transition two observations, the next mask and four scalars.
   const std::uint64_t network =
       5 * params * sizeof(float) + 3 * batch * (widest + obs_size) * shape.size() * sizeof(float);
+  // Per transition two observations, the next mask, five scalars and the priority tree.
   const std::uint64_t replay =
-      memory * (2 * static_cast<std::uint64_t>(obs_size) * sizeof(float) + num_actions + 16);
+      memory * (2 * static_cast<std::uint64_t>(obs_size) * sizeof(float) + num_actions + 40);
   return network + replay;
 }
 
@@ -90,11 +132,15 @@ void check_agent_memory(Algo algo, const AgentConfig& c, int obs_size, int num_a
           std::to_string(kMaxAgentBytes >> 30) + " GiB limit");
 }
 
-std::vector<int> network_shape(const AgentConfig& config, int obs_size, int num_actions) {
+std::vector<int> network_shape(const AgentConfig& config, int obs_size, int outputs) {
   std::vector<int> shape{obs_size};
   for (int l = 0; l < config.hidden_layers; ++l) shape.push_back(config.hidden_units);
-  shape.push_back(num_actions);
+  shape.push_back(outputs);
   return shape;
+}
+
+QHead make_head(const AgentConfig& config, std::vector<int> action_factors) {
+  return QHead(parse_head(config.head), std::move(action_factors));
 }
 
 int epsilon_decay_length(const AgentConfig& c) {
@@ -115,17 +161,40 @@ double epsilon_at(const AgentConfig& c, int episode) {
   return c.epsilon_start + f * (c.epsilon_end - c.epsilon_start);
 }
 
-GreedyActor::GreedyActor(const Mlp& net) : ws_(net, 1) {}
+GreedyActor::GreedyActor(const Mlp& net, QHead head)
+    : ws_(net, 1), head_(std::move(head)), scratch_(head_.num_actions()) {
+  if (net.output_size() != head_.output_size()) {
+    throw std::invalid_argument("GreedyActor: network outputs do not fit the head");
+  }
+}
 
 int GreedyActor::act(const Mlp& net, std::span<const float> obs,
                      std::span<const std::uint8_t> mask) {
   std::copy(obs.begin(), obs.end(), ws_.input().data());
   forward(net, ws_, 1);
-  return masked_argmax(ws_.output().data(), mask);
+  return head_.best_action(ws_.output().data(), mask, scratch_.data(), &last_value_);
 }
 
+namespace {
+std::vector<int> factors_or_joint(std::vector<int> factors, int num_actions) {
+  if (factors.empty()) factors = {num_actions};
+  return factors;
+}
+
+// The loss of one TD error d and its derivative (eq. 27: d^2; Huber with delta 1).
+float loss_and_slope(Loss loss, float d, float* slope) {
+  if (loss == Loss::kMse) {
+    *slope = 2.0f * d;
+    return d * d;
+  }
+  const float ad = std::fabs(d);
+  *slope = ad <= 1.0f ? d : std::copysign(1.0f, d);
+  return ad <= 1.0f ? 0.5f * d * d : ad - 0.5f;
+}
+}  // namespace
+
 DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
-                   std::uint64_t seed)
+                   std::uint64_t seed, std::vector<int> action_factors)
     : algo_(algo),
       config_((validate_agent_config(config),
                check_agent_memory(algo, config, obs_size, num_actions), config)),
@@ -133,21 +202,46 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       num_actions_(num_actions),
       batch_size_(algo == Algo::kDqn ? 1 : config.batch_size),
       loss_(parse_loss(config.loss)),
+      target_kind_(parse_target(config.target)),
+      replay_kind_(parse_replay(config.replay)),
       gamma_(static_cast<float>(config.gamma)),
-      online_(network_shape(config, obs_size, num_actions)),
+      gamma_n_(static_cast<float>(std::pow(config.gamma, config.n_step))),
+      online_(network_shape(
+          config, obs_size,
+          make_head(config, factors_or_joint(action_factors, num_actions)).output_size())),
       target_(online_.layer_sizes()),
       optimizer_(parse_optimizer(config.optimizer), config.learning_rate, config.momentum,
                  online_.num_params()),
       memory_(algo == Algo::kDqn ? 1 : config.replay_capacity, obs_size, num_actions),
       batch_(obs_size, batch_size_),
       online_ws_(online_, batch_size_),
-      actor_(online_),
-      target_actor_(online_),
+      next_ws_(online_, target_kind_ == TargetKind::kDouble ? batch_size_ : 1),
+      actor_(online_, make_head(config, factors_or_joint(action_factors, num_actions))),
+      target_actor_(online_, actor_.head()),
       targets_(Eigen::VectorXf::Zero(batch_size_)),
-      grad_(Eigen::VectorXf::Zero(online_.num_params())) {
+      td_abs_(Eigen::VectorXf::Zero(batch_size_)),
+      grad_(Eigen::VectorXf::Zero(online_.num_params())),
+      scratch_(num_actions),
+      qc_(actor_.head().components()),
+      dqc_(actor_.head().components()),
+      pending_obs_(Eigen::MatrixXf::Zero(obs_size, config.n_step)),
+      pending_actions_(config.n_step, 0),
+      pending_rewards_(config.n_step, 0.0),
+      best_next_(batch_size_, -1) {
+  if (actor_.head().num_actions() != num_actions) {
+    throw std::invalid_argument("DqnAgent: action factors do not multiply to num_actions");
+  }
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
   target_.params() = online_.params();
   valid_.reserve(num_actions);
+  if (replay_kind_ == ReplayKind::kPrioritized) memory_.enable_priorities();
+  begin_episode(0);
+}
+
+void DqnAgent::begin_episode(int episode) {
+  const double last = std::max(1, config_.train_episodes - 1);
+  const double progress = std::min(1.0, std::max(0, episode) / last);
+  beta_ = config_.priority_beta_start + progress * (1.0 - config_.priority_beta_start);
 }
 
 int DqnAgent::greedy_action(std::span<const float> obs, std::span<const std::uint8_t> mask) {
@@ -173,10 +267,11 @@ float DqnAgent::bootstrap_value(std::span<const float> next_obs,
                                 std::span<const std::uint8_t> next_mask, bool done) {
   if (done) return 0.0f;
   const int best = target_actor_.act(target_, next_obs, next_mask);
-  return best < 0 ? 0.0f : target_actor_.last_q()[best];
+  return best < 0 ? 0.0f : target_actor_.last_value();
 }
 
 void DqnAgent::refresh_bootstrap_values() {
+  if (target_kind_ == TargetKind::kDouble) return;  // computed per update, not cached
   for (int i = 0; i < memory_.size(); ++i) {
     memory_.set_next_value(
         i, bootstrap_value(memory_.next_obs_at(i), memory_.next_mask_at(i), memory_.done_at(i)));
@@ -187,32 +282,140 @@ void DqnAgent::remember(std::span<const float> obs, int action, double reward,
                         std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                         bool done) {
   const int slot = memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done);
-  memory_.set_next_value(slot, bootstrap_value(next_obs, next_mask, done));
+  if (target_kind_ == TargetKind::kMax) {
+    memory_.set_next_value(slot, bootstrap_value(next_obs, next_mask, done));
+  }
+}
+
+void DqnAgent::emit_pending(std::span<const float> next_obs,
+                            std::span<const std::uint8_t> next_mask, bool done) {
+  const int n = config_.n_step;
+  // sum_{k < count} gamma^k R_{t+k}, k ascending.
+  double ret = 0.0, discount = 1.0;
+  for (int k = 0; k < pending_count_; ++k) {
+    ret += discount * pending_rewards_[(pending_start_ + k) % n];
+    discount *= config_.gamma;
+  }
+  const int first = pending_start_;
+  remember(std::span<const float>(pending_obs_.col(first).data(), obs_size_),
+           pending_actions_[first], ret, next_obs, next_mask, done);
+  pending_start_ = (pending_start_ + 1) % n;
+  --pending_count_;
 }
 
 bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                        bool done, Rng& replay_rng, double* loss) {
-  remember(obs, action, reward, next_obs, next_mask, done);
+  const int n = config_.n_step;
+  if (n == 1) {
+    remember(obs, action, reward, next_obs, next_mask, done);  // eq. (25) as the paper has it
+  } else {
+    const int slot = (pending_start_ + pending_count_) % n;
+    std::copy(obs.begin(), obs.end(), pending_obs_.col(slot).data());
+    pending_actions_[slot] = action;
+    pending_rewards_[slot] = reward;
+    ++pending_count_;
+    if (done) {
+      while (pending_count_ > 0) emit_pending(next_obs, next_mask, true);
+      pending_start_ = 0;
+    } else if (pending_count_ == n) {
+      emit_pending(next_obs, next_mask, false);
+    }
+  }
   ++env_steps_;
-  if (env_steps_ < config_.learn_start_steps) return false;
-  memory_.sample(replay_rng, batch_size_, batch_);
+  if (env_steps_ < config_.learn_start_steps || memory_.size() == 0) return false;
+  if (replay_kind_ == ReplayKind::kPrioritized) {
+    memory_.sample_prioritized(replay_rng, batch_size_, beta_, batch_);
+  } else {
+    memory_.sample(replay_rng, batch_size_, batch_);
+  }
   const double l = update(batch_);
   if (loss != nullptr) *loss = l;
   return true;
 }
 
+void DqnAgent::double_values(const Batch& batch) {
+  // Double DQN: a* = argmax_{a' valid} Q(s', a'; theta), v = Q(s', a*; theta^-), computed for
+  // the batch's s' now (theta changes every update, so nothing is cached).
+  const int n = batch.size;
+  for (int j = 0; j < n; ++j) {
+    const auto next = memory_.next_obs_at(batch.slots[j]);
+    std::copy(next.begin(), next.end(), next_ws_.input().col(j).data());
+  }
+  forward(online_, next_ws_, n);
+  const QHead& head = actor_.head();
+  std::vector<int>& best = best_next_;
+  std::fill(best.begin(), best.begin() + n, -1);
+  for (int j = 0; j < n; ++j) {
+    if (memory_.done_at(batch.slots[j])) continue;
+    best[j] = head.best_action(next_ws_.output().col(j).data(),
+                               memory_.next_mask_at(batch.slots[j]), scratch_.data(), nullptr);
+  }
+  forward(target_, next_ws_, n);
+  for (int j = 0; j < n; ++j) {
+    const float v = best[j] < 0 ? 0.0f : head.value(next_ws_.output().col(j).data(), best[j]);
+    targets_[j] = batch.rewards[j] + gamma_n_ * v;
+  }
+}
+
+double DqnAgent::general_loss(const Batch& batch) {
+  // Every output through the head: the mean over samples (and head components) of the
+  // weighted loss, dL/d outputs into the workspace for backward().
+  const int n = batch.size;
+  const QHead& head = actor_.head();
+  const int c = head.components();
+  const float scale = 1.0f / static_cast<float>(n * c);
+  double total = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const float* out = online_ws_.output().col(j).data();
+    head.component_values(out, batch.actions[j], qc_.data());
+    const float w = batch.weighted ? batch.weights[j] : 1.0f;
+    float abs_sum = 0.0f;
+    for (int u = 0; u < c; ++u) {
+      const float d = qc_[u] - targets_[j];
+      float slope = 0.0f;
+      total += static_cast<double>(w) * loss_and_slope(loss_, d, &slope);
+      dqc_[u] = slope * w * scale;
+      abs_sum += std::fabs(d);
+    }
+    td_abs_[j] = abs_sum / static_cast<float>(c);
+    head.component_backward(batch.actions[j], dqc_.data(), online_ws_.output_grad().col(j).data());
+  }
+  return total / (static_cast<double>(n) * c);
+}
+
 double DqnAgent::update(const Batch& batch) {
   const int n = batch.size;
-  // Targets of eq. (25): v is the masked max over a' under theta^-, cached in M.
-  targets_.head(n) = batch.rewards.head(n) + gamma_ * batch.next_values.head(n);
-  // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
+  if (target_kind_ == TargetKind::kDouble) {
+    double_values(batch);
+  } else {
+    // Targets of eq. (25): v is the masked max over a' under theta^-, cached in M.
+    targets_.head(n) = batch.rewards.head(n) + gamma_n_ * batch.next_values.head(n);
+  }
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
-  const std::span<const int> actions(batch.actions.data(), n);
-  forward_selected(online_, online_ws_, n, actions);
-  const double l = td_loss(loss_, online_ws_, targets_, n);
-  backward_selected(online_, online_ws_, n, actions, grad_);
+  double l = 0.0;
+  if (actor_.head().kind() == HeadKind::kJoint) {
+    // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
+    const std::span<const int> actions(batch.actions.data(), n);
+    forward_selected(online_, online_ws_, n, actions);
+    l = td_loss(loss_, online_ws_, targets_, n, batch.weighted ? batch.weights.data() : nullptr);
+    td_abs_.head(n) = (online_ws_.selected().head(n) - targets_.head(n)).cwiseAbs();
+    backward_selected(online_, online_ws_, n, actions, grad_);
+  } else {
+    forward(online_, online_ws_, n);
+    l = general_loss(batch);
+    backward(online_, online_ws_, n, grad_);
+  }
   optimizer_.step(online_.params(), grad_);
+  if (memory_.prioritized()) {
+    for (int j = 0; j < n; ++j) {
+      // A non-finite error is left to the divergence check at the episode's end.
+      if (std::isfinite(td_abs_[j])) {
+        memory_.set_priority(batch.slots[j], td_abs_[j], config_.priority_alpha,
+                             config_.priority_epsilon);
+      }
+    }
+  }
   ++updates_;
   if (updates_ % config_.target_sync_steps == 0) {
     target_.params() = online_.params();

@@ -320,6 +320,12 @@ void save_checkpoint(const std::string& path, const DqnAgent& agent, const Model
            std::span<const std::uint8_t>(mem.done()).first(static_cast<std::size_t>(filled)));
   w.add_u8("replay_next_masks", std::span<const std::uint8_t>(mem.next_masks())
                                     .first(static_cast<std::size_t>(filled * mem.num_actions())));
+  if (mem.prioritized()) {
+    std::vector<float> priorities(static_cast<std::size_t>(filled));
+    for (int i = 0; i < filled; ++i) priorities[i] = mem.priority_at(i);
+    priorities.push_back(mem.max_priority());  // the running maximum, last
+    w.add_f32("replay_priorities", priorities);
+  }
   w.write(path);
 }
 
@@ -363,6 +369,14 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   const auto rs_values = r.f32("replay_next_values", cap);
   const auto rs_done = r.u8("replay_done", cap);
   const auto rs_masks = r.u8("replay_next_masks", cap * mem.num_actions());
+  std::vector<float> rs_priorities;
+  if (mem.prioritized()) {
+    if (!filled_only) r.fail("a prioritized memory needs a checkpoint of version 0.2 or later");
+    rs_priorities = r.f32("replay_priorities", cap + 1);
+    for (const float p : rs_priorities) {
+      if (!(p > 0.0f) || !std::isfinite(p)) r.fail("replay priority not finite and > 0");
+    }
+  }
   if (!all_finite(theta) || !all_finite(theta_target) || !all_finite(m) || !all_finite(v)) {
     r.fail("the weights or optimiser state hold NaN or infinity (training diverged?)");
   }
@@ -397,6 +411,10 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   std::copy(rs_done.begin(), rs_done.end(), mem.done().begin());
   std::copy(rs_masks.begin(), rs_masks.end(), mem.next_masks().begin());
   mem.set_position(size, next);
+  if (mem.prioritized()) {
+    mem.restore_priorities(std::span<const float>(rs_priorities).first(static_cast<std::size_t>(size)),
+                           rs_priorities.back());
+  }
   agent.set_counters(env_steps, updates);
   return info;
 }

@@ -69,6 +69,7 @@ Workspace::Workspace(const Mlp& net, int max_batch) : max_batch_(max_batch) {
   transposed_ = Eigen::VectorXf::Zero(largest_weight);
   selected_ = Eigen::VectorXf::Zero(max_batch);
   selected_grad_ = Eigen::VectorXf::Zero(max_batch);
+  output_grad_ = Eigen::MatrixXf::Zero(sizes.back(), max_batch);
 }
 
 namespace {
@@ -103,6 +104,8 @@ void relu_mask(const float* a, float* d, Eigen::Index size) {
 }
 
 }  // namespace
+
+void backward_layers(const Mlp& net, Workspace& ws, int top, int n, Eigen::VectorXf& grad);
 
 void forward(const Mlp& net, Workspace& ws, int n) {
   const int last = net.num_layers() - 1;
@@ -159,10 +162,18 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
     }
   }
   for (int j = 0; j < n; ++j) gb[actions[j]] += g[j];
-  // Hidden layers, top down: dW_l = delta_l act_l^T, db_l = sum_j delta_l.
+  backward_layers(net, ws, last - 1, n, grad);
+}
+
+// Layers top..0, top down, from dL/dz of layer `top` (ws.output_grad_ for the output layer,
+// else ws.delta_[top]): dW_l = delta_l act_l^T, db_l = sum_j delta_l, and
+// delta_{l-1} = relu'(z_{l-1}) W_l^T delta_l.
+void backward_layers(const Mlp& net, Workspace& ws, int top, int n, Eigen::VectorXf& grad) {
+  const auto& sizes = net.layer_sizes();
+  const int last = net.num_layers() - 1;
   const detail::SimdLevel level = detail::best_simd_level();
-  for (int l = last - 1; l >= 0; --l) {
-    const auto delta = ws.delta_[l].leftCols(n);
+  for (int l = top; l >= 0; --l) {
+    const auto delta = (l == last ? ws.output_grad_ : ws.delta_[l]).leftCols(n);
     Eigen::Map<Eigen::MatrixXf> gwl(grad.data() + net.weight_offset(l), sizes[l + 1], sizes[l]);
     Eigen::Map<Eigen::VectorXf> gbl(grad.data() + net.bias_offset(l), sizes[l + 1]);
     const Eigen::Index out = sizes[l + 1];
@@ -181,7 +192,12 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
   }
 }
 
-double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n) {
+void backward(const Mlp& net, Workspace& ws, int n, Eigen::VectorXf& grad) {
+  backward_layers(net, ws, net.num_layers() - 1, n, grad);
+}
+
+double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n,
+               const float* weights) {
   const float inv_n = 1.0f / static_cast<float>(n);
   const Eigen::VectorXf& q = ws.selected();
   Eigen::VectorXf& dq = ws.selected_grad();
@@ -195,6 +211,19 @@ double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n) 
       const float ad = std::fabs(d);
       total += ad <= 1.0f ? 0.5 * static_cast<double>(d) * d : ad - 0.5;
       dq[j] = (ad <= 1.0f ? d : std::copysign(1.0f, d)) * inv_n;
+    }
+  }
+  if (weights != nullptr) {
+    // Separately, so the unweighted loss keeps its bits: total = sum_j w_j l_j.
+    total = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const float d = q[j] - targets[j];
+      const float ad = std::fabs(d);
+      const double l = loss == Loss::kMse ? static_cast<double>(d) * d
+                       : ad <= 1.0f       ? 0.5 * static_cast<double>(d) * d
+                                          : ad - 0.5;
+      total += weights[j] * l;
+      dq[j] *= weights[j];
     }
   }
   return total / n;

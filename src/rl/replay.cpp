@@ -1,6 +1,7 @@
 #include "uavnav/rl/replay.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace uavnav::rl {
@@ -10,7 +11,9 @@ Batch::Batch(int obs_size, int max_batch)
       actions(max_batch, 0),
       rewards(Eigen::VectorXf::Zero(max_batch)),
       next_values(Eigen::VectorXf::Zero(max_batch)),
-      done(max_batch, 0) {}
+      done(max_batch, 0),
+      slots(max_batch, 0),
+      weights(Eigen::VectorXf::Ones(max_batch)) {}
 
 ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
     : capacity_(capacity), obs_size_(obs_size), num_actions_(num_actions) {
@@ -40,10 +43,15 @@ int ReplayMemory::push(std::span<const float> obs, int action, float reward,
             next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_);
   next_ = (next_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
+  if (prioritized()) {
+    priorities_[i] = max_priority_;
+    tree_->set(i, max_priority_);
+  }
   return i;
 }
 
 void ReplayMemory::gather(int i, int j, Batch& out) const {
+  out.slots[j] = i;
   out.obs.col(j) = obs_.col(i);
   out.actions[j] = actions_[i];
   out.rewards[j] = rewards_[i];
@@ -56,6 +64,57 @@ void ReplayMemory::sample(Rng& rng, int n, Batch& out) const {
     gather(static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(size_))), j, out);
   }
   out.size = n;
+  out.weighted = false;
+}
+
+void ReplayMemory::enable_priorities() {
+  if (prioritized()) return;
+  priorities_.assign(capacity_, 0.0f);
+  tree_ = std::make_unique<SumTree>(capacity_);
+  for (int i = 0; i < size_; ++i) {
+    priorities_[i] = max_priority_;
+    tree_->set(i, max_priority_);
+  }
+}
+
+void ReplayMemory::sample_prioritized(Rng& rng, int n, double beta, Batch& out) const {
+  if (!prioritized()) throw std::logic_error("sample_prioritized: priorities not enabled");
+  const double total = tree_->total();
+  const double segment = total / n;
+  double max_weight = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const int i = tree_->find((j + rng.uniform()) * segment);
+    gather(i, j, out);
+    // (size P(i))^-beta with P(i) = p_i / total.
+    const double w = std::pow(static_cast<double>(size_) * priorities_[i] / total, -beta);
+    out.weights[j] = static_cast<float>(w);
+    max_weight = std::max(max_weight, w);
+  }
+  for (int j = 0; j < n; ++j) {
+    out.weights[j] = static_cast<float>(out.weights[j] / max_weight);
+  }
+  out.size = n;
+  out.weighted = true;
+}
+
+void ReplayMemory::set_priority(int slot, double td_error_abs, double alpha, double epsilon) {
+  const auto p = static_cast<float>(std::pow(td_error_abs + epsilon, alpha));
+  priorities_[slot] = p;
+  tree_->set(slot, p);
+  max_priority_ = std::max(max_priority_, p);
+}
+
+void ReplayMemory::restore_priorities(std::span<const float> priorities, float max_priority) {
+  if (!prioritized() || static_cast<int>(priorities.size()) != size_) {
+    throw std::invalid_argument("restore_priorities: not prioritized or wrong size");
+  }
+  tree_->clear();
+  std::fill(priorities_.begin(), priorities_.end(), 0.0f);
+  for (int i = 0; i < size_; ++i) {
+    priorities_[i] = priorities[i];
+    tree_->set(i, priorities[i]);
+  }
+  max_priority_ = max_priority;
 }
 
 void ReplayMemory::set_position(int size, int next) {

@@ -24,6 +24,7 @@ EpisodeStats Trainer::run_episode(int episode) {
   EpisodeStats stats;
   stats.episode = episode;
   stats.epsilon = epsilon_at(agent_.config(), episode);
+  agent_.begin_episode(episode);
   game_.reset(*state_, derive_seed(seed_, Stream::kTrainEpisode, e));
   state_->observation(obs_);
   state_->legal_actions_mask(mask_);

@@ -111,6 +111,10 @@ TEST(ConfigSchema, CoversEveryFieldOfConfigHpp) {
       fields.insert(section + "." + m[2].str());
     }
   }
+  // [agent_uavnav] is a second AgentConfig, with the same fields.
+  for (const std::string& f : std::set<std::string>(fields)) {
+    if (f.starts_with("agent.")) fields.insert("agent_uavnav." + f.substr(6));
+  }
   std::set<std::string> keys;
   for (const ConfigKeyInfo& k : config_schema()) keys.insert(k.key);
   EXPECT_GT(fields.size(), 50u);
@@ -121,7 +125,8 @@ TEST(ConfigSchema, CoversEveryFieldOfConfigHpp) {
 TEST(ConfigSchema, EveryKeyIsReadWrittenAndCompared) {
   const std::vector<std::string> candidates = {"1",         "2",        "3",       "0.5",      "7",
                                                "\"paper\"", "\"sgd\"",  "\"mse\"", "1000",     "0",
-                                               "\"valid\"", "\"none\"", "\"env\"", "\"first\"", "\"greedy\"", "\"mcts\""};
+                                               "\"valid\"", "\"none\"", "\"env\"", "\"first\"", "\"greedy\"", "\"mcts\"",
+      "\"double\"", "\"max\"", "\"dueling\"", "\"joint\"", "\"prioritized\"", "\"uniform\""};
   const Config defaults;
   for (const ConfigKeyInfo& k : config_schema()) {
     bool changed = false;

@@ -92,9 +92,9 @@ TEST(Dqn, ActionsAreAlwaysValidExploringOrNot) {
   // Greedy = masked argmax of Q.
   std::fill(mask.begin(), mask.end(), 0);
   mask[7] = mask[99] = 1;
-  GreedyActor actor(agent.online());
+  GreedyActor actor(agent.online(), agent.head());
   const int a = actor.act(agent.online(), obs, mask);
-  EXPECT_EQ(a, actor.last_q()[7] >= actor.last_q()[99] ? 7 : 99);
+  EXPECT_EQ(a, actor.last_output()[7] >= actor.last_output()[99] ? 7 : 99);
   EXPECT_EQ(agent.select_action(obs, mask, 0.0, rng), a);
 }
 

@@ -94,7 +94,20 @@ struct AgentConfig {
   std::string action_set = "safe";   // "safe": valid moves keeping (15); "valid": all valid
   std::string reward_shaping = "coverage";  // "coverage": (16) credited when a point is covered
   std::string features = "moves";    // "moves": env observation + per-(UAV, move) features
+  // Components beyond the paper (docs/agents.md, "The uavnav agent"); the defaults are the
+  // paper's Algorithm 1.
+  std::string target = "max";        // "max": eq. (25); "double": Double DQN (van Hasselt 2016)
+  std::string head = "joint";        // "joint" (Sec. VI), "dueling" or "branching" (rl/q_head.hpp)
+  int n_step = 1;                    // n of the n-step return (1: eq. 25)
+  std::string replay = "uniform";    // "uniform": U(M) of eq. (27); "prioritized": Schaul 2016
+  double priority_alpha = 0.6;       // prioritized: P(i) ~ p_i^alpha
+  double priority_beta_start = 0.4;  // prioritized: importance exponent, annealed to 1
+  double priority_epsilon = 1e-3;    // prioritized: p_i = |delta_i| + this
 };
+
+// The named agent `--algo uavnav` (section [agent_uavnav]): the combination of the
+// components above chosen on tuning seeds (docs/agents.md, "The uavnav agent").
+AgentConfig uavnav_agent_defaults();
 
 // The policies without learning (docs/model.md, "Policies without learning").
 struct BaselineConfig {
@@ -130,7 +143,8 @@ struct Config {
   PropulsionConfig propulsion;
   DataConfig data;
   MdpConfig mdp;
-  AgentConfig agent;
+  AgentConfig agent;                                     // the paper's agents: dqn-replay, dqn
+  AgentConfig agent_uavnav = uavnav_agent_defaults();  // the uavnav agent
   BaselineConfig baseline;
   PlannerConfig planner;
   OracleConfig oracle;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 namespace uavnav::env {
 
@@ -43,6 +44,9 @@ class Game {
   // Resets `state` (made by this game) to a new episode, reusing its storage.
   virtual void reset(State& state, std::uint64_t episode_seed) const = 0;
   virtual int num_distinct_actions() const = 0;
+  // A joint action as a mixed-radix number over these digit sizes, the first digit least
+  // significant (their product is num_distinct_actions()); one digit when not factored.
+  virtual std::vector<int> action_factors() const { return {num_distinct_actions()}; }
   virtual int observation_size() const = 0;
   virtual int horizon_slots() const = 0;
 };

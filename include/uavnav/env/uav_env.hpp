@@ -68,6 +68,10 @@ class UavGame final : public Game {
   std::unique_ptr<State> new_initial_state(std::uint64_t episode_seed) const override;
   void reset(State& state, std::uint64_t episode_seed) const override;
   int num_distinct_actions() const override { return num_actions_; }
+  // One digit per UAV over its moves (decode_action).
+  std::vector<int> action_factors() const override {
+    return std::vector<int>(num_uavs_, moves_per_uav_);
+  }
   int observation_size() const override { return observation_size_; }
   int horizon_slots() const override { return config_.scenario.horizon_slots; }
 

@@ -32,6 +32,7 @@
 #include "uavnav/env/policy.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/rl/network.hpp"
+#include "uavnav/rl/q_head.hpp"
 
 namespace uavnav::experiments {
 
@@ -87,6 +88,7 @@ class AgentGame final : public env::Game {
   std::unique_ptr<env::State> new_initial_state(std::uint64_t episode_seed) const override;
   void reset(env::State& state, std::uint64_t episode_seed) const override;
   int num_distinct_actions() const override { return game_.num_distinct_actions(); }
+  std::vector<int> action_factors() const override { return game_.action_factors(); }
   int observation_size() const override { return agent_observation_size(game_, view_.features); }
   int horizon_slots() const override { return game_.horizon_slots(); }
   const env::UavGame& uav_game() const { return game_; }
@@ -99,7 +101,7 @@ class AgentGame final : public env::Game {
 // A stored network acting greedily on Q over the agent's action set (Alg. 1, step 3).
 class ModelPolicy final : public env::Policy {
  public:
-  ModelPolicy(rl::Mlp net, AgentView view, std::string name);
+  ModelPolicy(rl::Mlp net, AgentView view, std::string name, rl::QHead head);
   int select_action(const env::State& state) override;
   std::string name() const override { return name_; }
 
@@ -108,7 +110,9 @@ class ModelPolicy final : public env::Policy {
   AgentView view_;
   std::string name_;
   rl::Workspace ws_;
+  rl::QHead head_;
   std::vector<std::uint8_t> mask_;
+  std::vector<float> scratch_;
 };
 
 }  // namespace uavnav::experiments

@@ -32,13 +32,14 @@ inline constexpr const char* kTimingJson = "timing.json";  // wall-clock (not re
 
 // The one training setup of `uavnav train` and `uavnav reproduce` (Algorithm 1, step 2): the
 // agent's view of the environment (agent_view), the DQN agent and rl::Trainer, built from the
-// run's [agent] config with agent.train_episodes set to the budget. Every budget-dependent
+// game's config section of the algorithm ([agent], or [agent_uavnav] for uavnav) with
+// train_episodes set to the budget. Every budget-dependent
 // schedule is a config key applied in rl (agent.epsilon_decay_max_fraction); nothing here
 // changes the config.
 class AgentTraining {
  public:
-  AgentTraining(const env::UavGame& game, const std::string& algo, const AgentConfig& config,
-                int episodes, std::uint64_t seed);
+  AgentTraining(const env::UavGame& game, const std::string& algo, int episodes,
+                std::uint64_t seed);
   AgentTraining(const AgentTraining&) = delete;
   AgentTraining& operator=(const AgentTraining&) = delete;
 
@@ -59,9 +60,9 @@ class AgentTraining {
 };
 
 struct TrainOptions {
-  std::string algo = "dqn-replay";  // "dqn-replay" | "dqn"
-  Config config;                    // agent.train_episodes is set to the episode budget
-  int episodes = 0;                 // 0: config.agent.train_episodes
+  std::string algo = "dqn-replay";  // "dqn-replay" | "dqn" | "uavnav"
+  Config config;                    // the algo's train_episodes is set to the episode budget
+  int episodes = 0;                 // 0: the algo's section's train_episodes
   std::uint64_t seed = 1;           // scenario graph, network init and all training streams
   std::string out_dir;
   bool resume = false;          // continue from out_dir/checkpoint.uavnav when present
@@ -85,13 +86,17 @@ TrainResult train(const TrainOptions& options);
 
 // The observation and action layout of `game` as stored in a model (plus a fingerprint of the
 // trajectory graph), and the check that a model fits a game (InputError naming both).
-nlohmann::json model_layout(const env::UavGame& game, std::uint64_t graph_seed);
+nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
+                            std::uint64_t graph_seed);
 void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
                       const std::string& source);
 
 // How a model sees the environment (layout.action_set, reward_shaping, features);
 // InputError if absent or unknown.
 AgentView model_view(const rl::ModelMeta& meta, const std::string& source);
+// The output head a model was trained with (its config's agent.head, over the game's action
+// factors); InputError when it does not fit the network.
+rl::QHead model_head(const rl::ModelMeta& meta, const env::Game& game, const std::string& source);
 
 // The model file of a model directory (DIR/model.uavnav), or the path itself if a file.
 std::string model_file_path(const std::string& dir_or_file);

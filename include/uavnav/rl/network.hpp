@@ -68,6 +68,8 @@ class Workspace {
   const Eigen::VectorXf& selected() const { return selected_; }
   // dL/dQ(s_j, a_j), read by backward_selected() (written by td_loss()).
   Eigen::VectorXf& selected_grad() { return selected_grad_; }
+  // dL/d outputs (outputs x max_batch), read by backward().
+  Eigen::MatrixXf& output_grad() { return output_grad_; }
 
  private:
   friend class Mlp;
@@ -75,12 +77,15 @@ class Workspace {
   friend void forward_selected(const Mlp&, Workspace&, int, std::span<const int>);
   friend void backward_selected(const Mlp&, Workspace&, int, std::span<const int>,
                                 Eigen::VectorXf&);
+  friend void backward(const Mlp&, Workspace&, int, Eigen::VectorXf&);
+  friend void backward_layers(const Mlp&, Workspace&, int, int, Eigen::VectorXf&);
   int max_batch_;
   std::vector<Eigen::MatrixXf> act_;    // act_[0] input, act_[l] output of layer l
   std::vector<Eigen::MatrixXf> delta_;  // dL/dz of hidden layer l (sizes_[l+1] x max_batch)
   Eigen::VectorXf transposed_;          // W_l^T for backward_selected (largest l >= 1)
   Eigen::VectorXf selected_;
   Eigen::VectorXf selected_grad_;
+  Eigen::MatrixXf output_grad_;
 };
 
 // Full forward pass of the first n input columns: ws.output().leftCols(n).
@@ -96,10 +101,17 @@ void forward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int>
 void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int> actions,
                        Eigen::VectorXf& grad);
 
+// Gradient of L with dL/d outputs = ws.output_grad() (first n columns), after forward() on
+// the same columns (for heads whose loss touches several outputs: dueling, branching).
+// Overwrites `grad`.
+void backward(const Mlp& net, Workspace& ws, int n, Eigen::VectorXf& grad);
+
 // TD loss of eq. (27) over n samples: mean over j of l(q_j - y_j), l(d) = d^2 (MSE) or
 // Huber(d) = d^2/2 for |d| <= 1, |d| - 1/2 otherwise. Writes dL/dq_j into
-// ws.selected_grad() and returns the loss. q = ws.selected().
-double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n);
+// ws.selected_grad() and returns the loss. q = ws.selected(). With `weights`, sample j's
+// loss and gradient are multiplied by weights[j] (importance weights of prioritized replay).
+double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n,
+               const float* weights = nullptr);
 
 // Masked argmax: the index of the largest q[a] with mask[a] != 0 (ties: lowest index);
 // -1 when no action is valid.

@@ -10,10 +10,12 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "uavnav/core/random.hpp"
+#include "uavnav/rl/sum_tree.hpp"
 
 namespace uavnav::rl {
 
@@ -25,6 +27,9 @@ struct Batch {
   Eigen::VectorXf rewards;         // max_batch
   Eigen::VectorXf next_values;     // max_batch, bootstrap value v of each sample
   std::vector<std::uint8_t> done;  // max_batch
+  std::vector<int> slots;          // max_batch, the memory slot of each sample
+  Eigen::VectorXf weights;         // max_batch, importance weights (prioritized draws only)
+  bool weighted = false;           // weights apply
   int size = 0;                    // samples filled
 };
 
@@ -57,6 +62,20 @@ class ReplayMemory {
   // n indices uniform with replacement over the stored transitions (n draws of rng), gathered
   // into `out`. Requires size() > 0 and n <= out's max batch.
   void sample(Rng& rng, int n, Batch& out) const;
+
+  // Proportional prioritisation (Schaul et al. 2016, Alg. 1): after enable_priorities(),
+  // push() gives a new transition the largest priority so far (1 at first), and
+  // sample_prioritized() draws n slots stratified over the priority mass (segment j of n:
+  // one rng.uniform()), with importance weights w = (size P(i))^-beta / max_batch w.
+  void enable_priorities();
+  bool prioritized() const { return !priorities_.empty(); }
+  void sample_prioritized(Rng& rng, int n, double beta, Batch& out) const;
+  // p_slot = (|td_error| + epsilon)^alpha, held as a float so checkpoints keep its bits.
+  void set_priority(int slot, double td_error_abs, double alpha, double epsilon);
+  float priority_at(int slot) const { return priorities_[slot]; }
+  float max_priority() const { return max_priority_; }
+  // Restores priorities from a checkpoint (size() values) and the running maximum.
+  void restore_priorities(std::span<const float> priorities, float max_priority);
   // Copies the transition at slot i into column j of `out` (does not change out.size).
   void gather(int i, int j, Batch& out) const;
 
@@ -88,6 +107,9 @@ class ReplayMemory {
   Eigen::VectorXf next_values_;
   std::vector<std::uint8_t> done_;
   std::vector<std::uint8_t> next_masks_;
+  std::vector<float> priorities_;  // per slot, empty unless prioritized
+  std::unique_ptr<SumTree> tree_;
+  float max_priority_ = 1.0f;
 };
 
 }  // namespace uavnav::rl
