@@ -21,7 +21,7 @@ struct TrainArgs {
   std::uint64_t seed = 1;
   std::string out;
   bool resume = false;
-  int checkpoint_every = 25;
+  int checkpoint_every = 0;
   bool quiet = false;
   ConfigOptions config;
 };
@@ -70,7 +70,8 @@ void register_agent_commands(CLI::App& app) {
   add_seed_option(train, t->seed, "run seed: graph, network init, training episodes");
   train->add_option("--out", t->out, "output directory (model, config, training.csv)")->required();
   train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
-  train->add_option("--checkpoint-every", t->checkpoint_every, "episodes between checkpoints")
+  train->add_option("--checkpoint-every", t->checkpoint_every,
+                    "episodes between checkpoints; 0 = auto: 25, or episodes / 16 when more")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   train->add_flag("--quiet", t->quiet, "no progress output");

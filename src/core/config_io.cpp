@@ -145,6 +145,8 @@ constexpr Section kSections[] = {
        "branching (one dueling branch per UAV over its moves; Tavakoli et al. 2018)"}, \
       {UAVNAV_KEY(section, n_step), closed(1, 1000), \
        "n of the n-step return sum_k gamma^k R_{t+k} + gamma^n v(s_{t+n}) (1: eq. 25)"}, \
+      {UAVNAV_KEY(section, update_period), closed(1, 1000), \
+       "environment steps per gradient update (1: Alg. 1, one update every step)"}, \
       {UAVNAV_KEY(section, replay), {"uniform", "prioritized"}, \
        "minibatch draw: uniform (eq. 27) or prioritized (proportional to |TD error|^alpha, " \
        "with importance weights; Schaul et al. 2016)"}, \

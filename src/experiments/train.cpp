@@ -120,7 +120,12 @@ TrainResult train(const TrainOptions& o) {
   AgentConfig& agent_section = algo == rl::Algo::kUavnav ? config.agent_uavnav : config.agent;
   const int episodes = o.episodes > 0 ? o.episodes : agent_section.train_episodes;
   if (episodes < 1) throw ConfigError("--episodes must be >= 1");
-  if (o.checkpoint_every < 1) throw ConfigError("--checkpoint-every must be >= 1");
+  if (o.checkpoint_every < 0) throw ConfigError("--checkpoint-every must be >= 0 (0: auto)");
+  // Auto: every 25 episodes, but at most about 16 checkpoints a run (a checkpoint holds the
+  // replay memory: 63 MB for agent_uavnav's, which written every 25 episodes would cost more
+  // than the training).
+  const int checkpoint_every =
+      o.checkpoint_every > 0 ? o.checkpoint_every : std::max(25, (episodes + 15) / 16);
   agent_section.train_episodes = episodes;
   validate_config(config);
   rl::validate_agent_config(agent_section);
@@ -197,7 +202,7 @@ TrainResult train(const TrainOptions& o) {
     for (std::size_t i = n - k; i < n; ++i) recent += result.returns[i];
     progress.update(e + 1, metrics.cumulative_reward, recent / static_cast<double>(k),
                     stats.epsilon);
-    if ((e + 1) % o.checkpoint_every == 0 && e + 1 < episodes) save_progress(e + 1);
+    if ((e + 1) % checkpoint_every == 0 && e + 1 < episodes) save_progress(e + 1);
   }
   save_progress(e);
   result.episodes_done = e;

@@ -82,6 +82,8 @@ void validate_agent_config(const AgentConfig& c) {
   (void)parse_head(c.head);
   (void)parse_replay(c.replay);
   if (c.n_step < 1 || c.n_step > 1000) bad("n_step", std::to_string(c.n_step), "in [1, 1000]");
+  if (c.update_period < 1 || c.update_period > 1000)
+    bad("update_period", std::to_string(c.update_period), "in [1, 1000]");
   if (!(c.priority_alpha >= 0.0 && c.priority_alpha <= 1.0))
     bad("priority_alpha", std::to_string(c.priority_alpha), "in [0, 1]");
   if (!(c.priority_beta_start >= 0.0 && c.priority_beta_start <= 1.0))
@@ -324,6 +326,7 @@ bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
   }
   ++env_steps_;
   if (env_steps_ < config_.learn_start_steps || memory_.size() == 0) return false;
+  if (env_steps_ % config_.update_period != 0) return false;
   if (replay_kind_ == ReplayKind::kPrioritized) {
     memory_.sample_prioritized(replay_rng, batch_size_, beta_, batch_);
   } else {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/game.hpp"
@@ -78,6 +79,7 @@ class ToyGame final : public env::Game {
     dynamic_cast<ToyState&>(state).reset(seed);
   }
   int num_distinct_actions() const override { return 9; }
+  std::vector<int> action_factors() const override { return {3, 3}; }  // a = m_0 + 3 m_1
   int observation_size() const override { return 2 * length_ + 1; }
   int horizon_slots() const override { return horizon_; }
 

@@ -99,6 +99,7 @@ struct AgentConfig {
   std::string target = "max";        // "max": eq. (25); "double": Double DQN (van Hasselt 2016)
   std::string head = "joint";        // "joint" (Sec. VI), "dueling" or "branching" (rl/q_head.hpp)
   int n_step = 1;                    // n of the n-step return (1: eq. 25)
+  int update_period = 1;             // env steps per update (1: Alg. 1, an update every step)
   std::string replay = "uniform";    // "uniform": U(M) of eq. (27); "prioritized": Schaul 2016
   double priority_alpha = 0.6;       // prioritized: P(i) ~ p_i^alpha
   double priority_beta_start = 0.4;  // prioritized: importance exponent, annealed to 1

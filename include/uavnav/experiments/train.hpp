@@ -66,7 +66,7 @@ struct TrainOptions {
   std::uint64_t seed = 1;           // scenario graph, network init and all training streams
   std::string out_dir;
   bool resume = false;          // continue from out_dir/checkpoint.uavnav when present
-  int checkpoint_every = 25;    // episodes between checkpoints (and at the end)
+  int checkpoint_every = 0;     // episodes between checkpoints (and at the end); 0: auto
   int stop_after = -1;          // stop after this many episodes in this call (tests)
   std::ostream* log = nullptr;  // progress; nullptr: silent
   bool progress_bar = false;    // a bar redrawn in place (a terminal), else plain lines
