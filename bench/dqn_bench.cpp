@@ -11,6 +11,7 @@
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/rl/dqn.hpp"
+#include "uavnav/rl/trainer.hpp"
 
 namespace {
 
@@ -96,5 +97,57 @@ void BM_SelectAction(benchmark::State& st) {
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SelectAction)->Arg(0)->Arg(1)->Arg(2);
+
+// The update paths of the uavnav agent ([agent_uavnav]) on the agents' default input and a
+// full memory of 50,000 transitions. Argument: 0 = the uavnav agent as configured (Double DQN,
+// dueling, prioritized), 1 = prioritized replay alone (joint head, max target), 2 = dueling
+// alone, 3 = Double DQN alone, 4 = branching head (with Double DQN and prioritized replay).
+void BM_UavnavUpdate(benchmark::State& st) {
+  AgentConfig config = uavnav::uavnav_agent_defaults();
+  const int variant = static_cast<int>(st.range(0));
+  if (variant != 0) {
+    config.target = variant == 3 || variant == 4 ? "double" : "max";
+    config.head = variant == 2 ? "dueling" : variant == 4 ? "branching" : "joint";
+    config.replay = variant == 1 || variant == 4 ? "prioritized" : "uniform";
+  }
+  const char* names[] = {"uavnav", "prioritized", "dueling", "double", "branching"};
+  const int obs = agent_obs();
+  st.SetLabel(std::string(names[variant]) + ", obs " + std::to_string(obs));
+  DqnAgent agent(Algo::kUavnav, config, obs, kActions, 1, {5, 5, 5});
+  fill(agent, obs);
+  uavnav::rl::Batch batch(obs, agent.batch_size());
+  Rng rng(5);
+  for (auto _ : st) {
+    if (agent.memory().prioritized()) {
+      agent.memory().sample_prioritized(rng, agent.batch_size(), 0.7, batch);
+    } else {
+      agent.memory().sample(rng, agent.batch_size(), batch);
+    }
+    benchmark::DoNotOptimize(agent.update(batch));
+  }
+  st.counters["updates_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 4);
+
+// Training throughput of the uavnav agent at |P| = 14: environment step, agent features,
+// epsilon-greedy action, n-step bookkeeping, prioritized draw and update (one per step, as
+// configured), timed per training episode (60 steps) after the memory warmed up.
+void BM_UavnavTrainingEpisode(benchmark::State& st) {
+  uavnav::Config c;
+  const uavnav::env::UavGame game(c, 1);
+  const uavnav::experiments::AgentGame agent_game(
+      game, uavnav::experiments::agent_view(c.agent_uavnav));
+  DqnAgent agent(Algo::kUavnav, c.agent_uavnav, agent_game.observation_size(),
+                 agent_game.num_distinct_actions(), 1, agent_game.action_factors());
+  uavnav::rl::Trainer trainer(agent_game, agent, 1);
+  int episode = 0;
+  while (agent.env_steps() < 2 * c.agent_uavnav.learn_start_steps) trainer.run_episode(episode++);
+  std::int64_t steps = 0;
+  for (auto _ : st) steps += trainer.run_episode(episode++).steps;
+  st.counters["env_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_UavnavTrainingEpisode)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -91,7 +91,7 @@ struct Slot {
 void write_observation(const env::UavState& state, ObsMode mode, float* out, int size) {
   const std::span<float> view(out, static_cast<std::size_t>(size));
   if (mode == ObsMode::kAgent) {
-    experiments::agent_observation(state, experiments::Features::kMoves, view);
+    experiments::agent_observation(state, experiments::AgentView{}, view);
   } else {
     state.observation(view);
   }

@@ -135,8 +135,9 @@ constexpr Section kSections[] = {
        {"coverage", "none"}, \
        "coverage: the (16) penalty credited when a point is covered; none: as in the paper"}, \
       {UAVNAV_KEY(section, features), \
-       {"moves", "env"}, \
-       "network input: moves (observation plus per-(UAV, move) features) or env (observation)"}, \
+       {"moves", "env", "lookahead"}, \
+       "network input: moves (observation plus per-(UAV, move) features), env (observation) or " \
+       "lookahead (moves plus every joint action's one-step reward, added to its Q)"}, \
       {UAVNAV_KEY(section, target), {"max", "double"}, \
        "bootstrap: max (eq. 25, max over a' under the target network) or double (argmax under " \
        "the online network, valued by the target network; van Hasselt et al. 2016)"}, \

@@ -26,7 +26,9 @@ Shaping parse_shaping(const std::string& name) {
 Features parse_features(const std::string& name) {
   if (name == "moves") return Features::kMoves;
   if (name == "env") return Features::kEnv;
-  throw ConfigError("agent.features = '" + name + "': allowed values are 'moves' and 'env'");
+  if (name == "lookahead") return Features::kLookahead;
+  throw ConfigError("agent.features = '" + name +
+                    "': allowed values are 'moves', 'env' and 'lookahead'");
 }
 
 AgentView agent_view(const AgentConfig& config) {
@@ -39,16 +41,51 @@ constexpr int kMoveFeatures = 6;
 }  // namespace
 
 int agent_observation_size(const env::UavGame& game, Features features) {
-  const int extra =
-      features == Features::kMoves ? game.num_uavs() * game.moves_per_uav() * kMoveFeatures : 0;
-  return game.observation_size() + extra;
+  const int moves = game.num_uavs() * game.moves_per_uav() * kMoveFeatures;
+  switch (features) {
+    case Features::kEnv:
+      return game.observation_size();
+    case Features::kMoves:
+      return game.observation_size() + moves;
+    case Features::kLookahead:
+      return game.observation_size() + moves + game.num_distinct_actions();
+  }
+  return game.observation_size();
 }
 
-void agent_observation(const env::UavState& state, Features features, std::span<float> out) {
+int lookahead_offset(const env::UavGame& game, Features features) {
+  return features == Features::kLookahead ? agent_observation_size(game, Features::kMoves) : -1;
+}
+
+void agent_observation(const env::UavState& state, const AgentView& view, std::span<float> out,
+                       env::UavState* scratch) {
+  const Features features = view.features;
   const env::UavGame& game = state.game();
   const int base = game.observation_size();
   state.observation(out.first(static_cast<std::size_t>(base)));
   if (features == Features::kEnv) return;
+  if (features == Features::kLookahead) {
+    // The one-step reward of every action of the agent's set, as the agent is paid it (shaped
+    // or not): what greedy (greedy-shaped) ranks the actions by; 0 elsewhere and at the end.
+    if (scratch == nullptr) throw std::invalid_argument("agent_observation: lookahead needs a scratch state");
+    const int offset = lookahead_offset(game, features);
+    float* prior = out.data() + offset;
+    const int n = game.num_distinct_actions();
+    std::fill(prior, prior + n, 0.0f);
+    if (!state.is_terminal()) {
+      std::uint8_t mask[kMaxJointActions];
+      agent_action_mask(state, view.action_set, std::span<std::uint8_t>(mask, n));
+      const int before = state.uncovered_points();
+      for (int a = 0; a < n; ++a) {
+        if (mask[a] == 0) continue;
+        scratch->copy_from(state);
+        const double r = scratch->apply_action(a);
+        prior[a] = static_cast<float>(
+            view.shaping == Shaping::kCoverage ? env::coverage_shaped_reward(*scratch, r, before)
+                                               : r);
+      }
+    }
+  }
   const Config& c = game.config();
   const auto& graph = game.graph();
   const int P = game.num_points();
@@ -97,7 +134,15 @@ void agent_action_mask(const env::UavState& state, ActionSet set, std::span<std:
 }
 
 AgentState::AgentState(std::unique_ptr<env::UavState> base, AgentView view)
-    : base_(std::move(base)), view_(view), scratch_(base_->num_distinct_actions()) {}
+    : base_(std::move(base)), view_(view), scratch_(base_->num_distinct_actions()) {
+  if (view_.features == Features::kLookahead) {
+    lookahead_ = std::make_unique<env::UavState>(base_->game());
+  }
+}
+
+void AgentState::observation(std::span<float> out) const {
+  agent_observation(*base_, view_, out, lookahead_.get());
+}
 
 void AgentState::legal_actions_mask(std::span<std::uint8_t> mask) const {
   agent_action_mask(*base_, view_.action_set, mask);
@@ -126,6 +171,9 @@ void AgentState::copy_from(const env::State& other) {
   if (o == nullptr) throw std::invalid_argument("AgentState::copy_from: not an AgentState");
   base_->copy_from(*o->base_);
   view_ = o->view_;
+  if (view_.features == Features::kLookahead && !lookahead_) {
+    lookahead_ = std::make_unique<env::UavState>(base_->game());
+  }
 }
 
 std::unique_ptr<env::State> AgentGame::new_initial_state(std::uint64_t episode_seed) const {
@@ -144,6 +192,7 @@ ModelPolicy::ModelPolicy(rl::Mlp net, AgentView view, std::string name, rl::QHea
       head_(std::move(head)),
       mask_(head_.num_actions()),
       scratch_(head_.num_actions()) {
+
   if (net_.output_size() != head_.output_size()) {
     throw std::invalid_argument("ModelPolicy: network outputs do not fit the head");
   }
@@ -153,10 +202,16 @@ int ModelPolicy::select_action(const env::State& state) {
   const auto* agent_state = dynamic_cast<const AgentState*>(&state);
   const auto& uav =
       agent_state != nullptr ? agent_state->base() : dynamic_cast<const env::UavState&>(state);
-  agent_observation(uav, view_.features, std::span<float>(ws_.input().data(), net_.input_size()));
+  if (view_.features == Features::kLookahead &&
+      (!lookahead_ || &lookahead_->game() != &uav.game())) {
+    lookahead_ = std::make_unique<env::UavState>(uav.game());
+  }
+  agent_observation(uav, view_, std::span<float>(ws_.input().data(), net_.input_size()),
+                    lookahead_.get());
   agent_action_mask(uav, view_.action_set, mask_);
   rl::forward(net_, ws_, 1);
-  const int a = head_.best_action(ws_.output().data(), mask_, scratch_.data(), nullptr);
+  const int a =
+      head_.best_action(ws_.output().data(), ws_.input().data(), mask_, scratch_.data(), nullptr);
   if (a < 0) throw std::invalid_argument("ModelPolicy: no valid action");
   return a;
 }

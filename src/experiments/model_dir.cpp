@@ -125,14 +125,16 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
   }
 }
 
-rl::QHead model_head(const rl::ModelMeta& meta, const env::Game& game, const std::string& source) {
+rl::QHead model_head(const rl::ModelMeta& meta, const env::UavGame& game,
+                     const std::string& source) {
   // Models written before agent.head existed have none in their layout: the joint head.
   const std::string name =
       meta.layout.is_object() && meta.layout.contains("head") && meta.layout["head"].is_string()
           ? meta.layout["head"].get<std::string>()
           : std::string("joint");
   try {
-    return rl::QHead(rl::parse_head(name), game.action_factors());
+    const int prior = lookahead_offset(game, model_view(meta, source).features);
+    return rl::QHead(rl::parse_head(name), game.action_factors(), prior);
   } catch (const ConfigError& e) {
     throw InputError("model '" + source + "': " + e.what());
   }

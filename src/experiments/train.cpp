@@ -105,7 +105,8 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
       view_(agent_view(config_)),
       agent_game_(game, view_),
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
-             game.num_distinct_actions(), seed, agent_game_.action_factors()),
+             game.num_distinct_actions(), seed, agent_game_.action_factors(),
+             agent_game_.action_prior_offset()),
       trainer_(agent_game_, agent_, seed) {}
 
 const env::UavState& AgentTraining::state() const {

@@ -141,8 +141,8 @@ std::vector<int> network_shape(const AgentConfig& config, int obs_size, int outp
   return shape;
 }
 
-QHead make_head(const AgentConfig& config, std::vector<int> action_factors) {
-  return QHead(parse_head(config.head), std::move(action_factors));
+QHead make_head(const AgentConfig& config, std::vector<int> action_factors, int prior_offset) {
+  return QHead(parse_head(config.head), std::move(action_factors), prior_offset);
 }
 
 int epsilon_decay_length(const AgentConfig& c) {
@@ -174,7 +174,8 @@ int GreedyActor::act(const Mlp& net, std::span<const float> obs,
                      std::span<const std::uint8_t> mask) {
   std::copy(obs.begin(), obs.end(), ws_.input().data());
   forward(net, ws_, 1);
-  return head_.best_action(ws_.output().data(), mask, scratch_.data(), &last_value_);
+  return head_.best_action(ws_.output().data(), ws_.input().data(), mask, scratch_.data(),
+                           &last_value_);
 }
 
 namespace {
@@ -196,7 +197,8 @@ float loss_and_slope(Loss loss, float d, float* slope) {
 }  // namespace
 
 DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
-                   std::uint64_t seed, std::vector<int> action_factors)
+                   std::uint64_t seed, std::vector<int> action_factors,
+                   int action_prior_offset)
     : algo_(algo),
       config_((validate_agent_config(config),
                check_agent_memory(algo, config, obs_size, num_actions), config)),
@@ -218,7 +220,8 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       batch_(obs_size, batch_size_),
       online_ws_(online_, batch_size_),
       next_ws_(online_, target_kind_ == TargetKind::kDouble ? batch_size_ : 1),
-      actor_(online_, make_head(config, factors_or_joint(action_factors, num_actions))),
+      actor_(online_, make_head(config, factors_or_joint(action_factors, num_actions),
+                                action_prior_offset)),
       target_actor_(online_, actor_.head()),
       targets_(Eigen::VectorXf::Zero(batch_size_)),
       td_abs_(Eigen::VectorXf::Zero(batch_size_)),
@@ -351,12 +354,14 @@ void DqnAgent::double_values(const Batch& batch) {
   std::fill(best.begin(), best.begin() + n, -1);
   for (int j = 0; j < n; ++j) {
     if (memory_.done_at(batch.slots[j])) continue;
-    best[j] = head.best_action(next_ws_.output().col(j).data(),
+    best[j] = head.best_action(next_ws_.output().col(j).data(), next_ws_.input().col(j).data(),
                                memory_.next_mask_at(batch.slots[j]), scratch_.data(), nullptr);
   }
   forward(target_, next_ws_, n);
   for (int j = 0; j < n; ++j) {
-    const float v = best[j] < 0 ? 0.0f : head.value(next_ws_.output().col(j).data(), best[j]);
+    const float v = best[j] < 0 ? 0.0f
+                                : head.value(next_ws_.output().col(j).data(),
+                                             next_ws_.input().col(j).data(), best[j]);
     targets_[j] = batch.rewards[j] + gamma_n_ * v;
   }
 }
@@ -371,7 +376,7 @@ double DqnAgent::general_loss(const Batch& batch) {
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const float* out = online_ws_.output().col(j).data();
-    head.component_values(out, batch.actions[j], qc_.data());
+    head.component_values(out, online_ws_.input().col(j).data(), batch.actions[j], qc_.data());
     const float w = batch.weighted ? batch.weights[j] : 1.0f;
     float abs_sum = 0.0f;
     for (int u = 0; u < c; ++u) {
@@ -397,7 +402,7 @@ double DqnAgent::update(const Batch& batch) {
   }
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
   double l = 0.0;
-  if (actor_.head().kind() == HeadKind::kJoint) {
+  if (actor_.head().kind() == HeadKind::kJoint && actor_.head().prior_offset() < 0) {
     // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
     const std::span<const int> actions(batch.actions.data(), n);
     forward_selected(online_, online_ws_, n, actions);

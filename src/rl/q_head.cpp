@@ -28,7 +28,8 @@ std::string head_name(HeadKind kind) {
   return "joint";
 }
 
-QHead::QHead(HeadKind kind, std::vector<int> factors) : kind_(kind), factors_(std::move(factors)) {
+QHead::QHead(HeadKind kind, std::vector<int> factors, int prior_offset)
+    : kind_(kind), factors_(std::move(factors)), prior_offset_(prior_offset) {
   if (factors_.empty()) throw std::invalid_argument("QHead: no action factors");
   std::int64_t product = 1;
   int outputs = 1;  // V of branching
@@ -53,46 +54,48 @@ QHead::QHead(HeadKind kind, std::vector<int> factors) : kind_(kind), factors_(st
   }
 }
 
-void QHead::joint_values(const float* out, float* q) const {
+void QHead::joint_values(const float* out, const float* in, float* q) const {
   const int n = num_actions_;
   if (kind_ == HeadKind::kJoint) {
     for (int a = 0; a < n; ++a) q[a] = out[a];
-    return;
-  }
-  if (kind_ == HeadKind::kDueling) {
+  } else if (kind_ == HeadKind::kDueling) {
     float sum = 0.0f;
     for (int a = 0; a < n; ++a) sum += out[a];
     const float mean = sum / static_cast<float>(n);
     for (int a = 0; a < n; ++a) q[a] = (out[n] + out[a]) - mean;
-    return;
+  } else {
+    // Branching: Q(s, a) = mean_u Q_u(s, m_u), summed in branch order for every a.
+    for (int a = 0; a < n; ++a) q[a] = value(out, in, a);
+    return;  // value() added the prior
   }
-  // Branching: Q(s, a) = mean_u Q_u(s, m_u), summed in branch order for every a.
-  for (int a = 0; a < n; ++a) q[a] = value(out, a);
+  if (prior_offset_ >= 0) {
+    for (int a = 0; a < n; ++a) q[a] += in[prior_offset_ + a];
+  }
 }
 
-float QHead::value(const float* out, int action) const {
+float QHead::value(const float* out, const float* in, int action) const {
   if (kind_ != HeadKind::kBranching) {
     float qc = 0.0f;
-    component_values(out, action, &qc);
+    component_values(out, in, action, &qc);
     return qc;
   }
   float qc[64];
   const int b = num_branches();
   if (b > 64) throw std::invalid_argument("QHead: more than 64 branches");
-  component_values(out, action, qc);
+  component_values(out, in, action, qc);
   float sum = 0.0f;
   for (int u = 0; u < b; ++u) sum += qc[u];
   return sum / static_cast<float>(b);
 }
 
-int QHead::best_action(const float* out, std::span<const std::uint8_t> mask, float* scratch,
-                       float* value) const {
-  if (kind_ == HeadKind::kJoint) {  // Q is the output itself: no copy
+int QHead::best_action(const float* out, const float* in, std::span<const std::uint8_t> mask,
+                       float* scratch, float* value) const {
+  if (kind_ == HeadKind::kJoint && prior_offset_ < 0) {  // Q is the output itself: no copy
     const int a = masked_argmax(out, mask);
     if (value != nullptr) *value = a < 0 ? 0.0f : out[a];
     return a;
   }
-  joint_values(out, scratch);
+  joint_values(out, in, scratch);
   int best = -1;
   for (int a = 0; a < num_actions_; ++a) {
     if (mask[a] != 0 && (best < 0 || scratch[a] > scratch[best])) best = a;
@@ -101,16 +104,17 @@ int QHead::best_action(const float* out, std::span<const std::uint8_t> mask, flo
   return best;
 }
 
-void QHead::component_values(const float* out, int action, float* qc) const {
+void QHead::component_values(const float* out, const float* in, int action, float* qc) const {
   const int n = num_actions_;
+  const float prior = prior_offset_ >= 0 ? in[prior_offset_ + action] : 0.0f;
   switch (kind_) {
     case HeadKind::kJoint:
-      qc[0] = out[action];
+      qc[0] = out[action] + prior;
       return;
     case HeadKind::kDueling: {
       float sum = 0.0f;
       for (int a = 0; a < n; ++a) sum += out[a];
-      qc[0] = (out[n] + out[action]) - sum / static_cast<float>(n);
+      qc[0] = ((out[n] + out[action]) - sum / static_cast<float>(n)) + prior;
       return;
     }
     case HeadKind::kBranching: {
@@ -120,7 +124,7 @@ void QHead::component_values(const float* out, int action, float* qc) const {
         const float* adv = out + branch_offset_[u];
         float sum = 0.0f;
         for (int k = 0; k < m; ++k) sum += adv[k];
-        qc[u] = (out[0] + adv[rest % m]) - sum / static_cast<float>(m);
+        qc[u] = ((out[0] + adv[rest % m]) - sum / static_cast<float>(m)) + prior;
         rest /= m;
       }
       return;

@@ -7,6 +7,7 @@
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/env/baselines.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/rl/dqn.hpp"
@@ -108,6 +109,35 @@ TEST(AgentEnv, MoveFeaturesDescribeEachMove) {
 
 // Learning check on a real (small) scenario: a short fixed-seed run of dqn-replay improves the
 // greedy return over the untrained network on test episodes. Deterministic; no retries.
+// The lookahead features are the one-step shaped rewards greedy-shaped ranks the actions by:
+// a network whose outputs are all 0 adds nothing to that prior, so acting on Q = prior + 0
+// plays greedy-shaped with ties to the lowest index (baseline.greedy_tie_break = first)
+// slot by slot, for the joint and the dueling head.
+TEST(AgentEnv, LookaheadPriorWithAZeroNetworkPlaysGreedyShaped) {
+  Config c = small();
+  c.baseline.greedy_tie_break = "first";
+  const env::UavGame game(c, 2);
+  const AgentView view{ActionSet::kSafe, Shaping::kCoverage, Features::kLookahead};
+  const int offset = lookahead_offset(game, view.features);
+  ASSERT_EQ(offset, agent_observation_size(game, Features::kMoves));
+  ASSERT_EQ(agent_observation_size(game, view.features), offset + game.num_distinct_actions());
+  for (const rl::HeadKind kind : {rl::HeadKind::kJoint, rl::HeadKind::kDueling}) {
+    const rl::QHead head(kind, game.action_factors(), offset);
+    rl::Mlp net({agent_observation_size(game, view.features), 8, head.output_size()});
+    net.params().setZero();
+    ModelPolicy agent(net, view, "prior", head);
+    auto greedy = env::make_baseline_policy("greedy-shaped", game);
+    for (int k = 0; k < 3; ++k) {
+      auto state = game.new_state(derive_seed(7, Stream::kTestEpisode, k));
+      while (!state->is_terminal()) {
+        const int a = agent.select_action(*state);
+        ASSERT_EQ(a, greedy->select_action(*state)) << "slot " << state->time_slot();
+        state->apply_action(a);
+      }
+    }
+  }
+}
+
 TEST(AgentEnv, ShortTrainingImprovesTheReturnOnASmallScenario) {
   Config c = small();
   c.agent.epsilon_decay_episodes = 60;

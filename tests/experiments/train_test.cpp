@@ -35,6 +35,16 @@ Config small_config() {
   c.scenario.horizon_slots = 20;
   c.agent.learn_start_steps = 32;
   c.agent.epsilon_decay_episodes = 6;
+  // The uavnav agent with every component on (prioritized replay: its priorities go into
+  // checkpoints), and a memory sized for the test.
+  c.agent_uavnav.learn_start_steps = 32;
+  c.agent_uavnav.epsilon_decay_episodes = 6;
+  c.agent_uavnav.replay_capacity = 500;
+  c.agent_uavnav.hidden_units = 32;
+  c.agent_uavnav.target = "double";
+  c.agent_uavnav.head = "dueling";
+  c.agent_uavnav.n_step = 3;
+  c.agent_uavnav.replay = "prioritized";
   return c;
 }
 
@@ -52,7 +62,7 @@ TrainOptions options(const fs::path& dir, const std::string& algo, int episodes)
 std::string slurp(const fs::path& p) { return read_file(p.string()); }
 
 TEST(Train, SameSeedGivesByteIdenticalDirectories) {
-  for (const std::string algo : {"dqn-replay", "dqn"}) {
+  for (const std::string algo : {"dqn-replay", "dqn", "uavnav"}) {
     const auto a = temp_dir("same_a_" + algo), b = temp_dir("same_b_" + algo);
     const TrainResult ra = train(options(a, algo, 5));
     train(options(b, algo, 5));
@@ -66,12 +76,13 @@ TEST(Train, SameSeedGivesByteIdenticalDirectories) {
     EXPECT_EQ(csv.rfind("episode,return,mean_aoi,mean_ee,epsilon,mean_loss\n", 0), 0u);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 6);
     // The config written is the one used, budget included.
-    EXPECT_EQ(config_from_toml(slurp(a / kConfigFile)).agent.train_episodes, 5);
+    const Config written = config_from_toml(slurp(a / kConfigFile));
+    EXPECT_EQ((algo == "uavnav" ? written.agent_uavnav : written.agent).train_episodes, 5);
   }
 }
 
 TEST(Train, ResumedRunEndsWithTheSameModel) {
-  for (const std::string algo : {"dqn-replay", "dqn"}) {
+  for (const std::string algo : {"dqn-replay", "dqn", "uavnav"}) {
     const auto whole = temp_dir("whole_" + algo), parts = temp_dir("parts_" + algo);
     train(options(whole, algo, 7));
     TrainOptions first = options(parts, algo, 7);
@@ -89,7 +100,7 @@ TEST(Train, ResumedRunEndsWithTheSameModel) {
     // Resuming with another configuration or seed is refused.
     TrainOptions other = options(parts, algo, 9);
     other.resume = true;
-    other.config.agent.gamma = 0.5;
+    (algo == "uavnav" ? other.config.agent_uavnav : other.config.agent).gamma = 0.5;
     EXPECT_THROW(train(other), ConfigError);
     other = options(parts, algo, 9);
     other.resume = true;
@@ -125,6 +136,31 @@ TEST(Train, ModelPolicyAndEvaluation) {
   paper.mdp.observation = "paper";
   EXPECT_THROW(make_policy(dir.string(), env::UavGame(paper, 3)), InputError);
   EXPECT_THROW(make_policy(dir.string(), env::UavGame(small_config(), 4)), InputError);
+}
+
+// A model with a branching head acts through it: simulate and evaluate load it, its actions
+// are in the agents' set, and its [agent_uavnav] section is fixed.
+TEST(Train, BranchingModelActsThroughItsHead) {
+  const auto dir = temp_dir("branching");
+  TrainOptions o = options(dir, "uavnav", 3);
+  o.config.agent_uavnav.head = "branching";
+  train(o);
+  const env::UavGame game(o.config, 3);
+  auto policy = make_policy(dir.string(), game);
+  EXPECT_EQ(policy->name(), "uavnav");
+  auto state = game.new_initial_state(derive_seed(5, Stream::kTestEpisode, 0));
+  std::vector<std::uint8_t> safe(game.num_distinct_actions());
+  while (!state->is_terminal()) {
+    const auto& uav = dynamic_cast<const env::UavState&>(*state);
+    uav.safe_actions_mask(safe);
+    const int a = policy->select_action(*state);
+    ASSERT_EQ(safe[a], 1) << "slot " << state->time_slot();
+    state->apply_action(a);
+  }
+  EXPECT_EQ(evaluate(dir.string(), 2, 9).report.metrics.front().value.n, 2);
+  Config changed = o.config;
+  changed.agent_uavnav.gamma = 0.5;
+  EXPECT_THROW(make_policy(dir.string(), env::UavGame(changed, 3)), ConfigError);
 }
 
 struct CliResult {

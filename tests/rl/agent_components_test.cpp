@@ -26,13 +26,13 @@ TEST(QHead, DuelingAggregationByHand) {
   ASSERT_EQ(head.output_size(), 4);
   const float out[4] = {1, 2, 6, 10};
   float q[3];
-  head.joint_values(out, q);
+  head.joint_values(out, nullptr, q);
   EXPECT_FLOAT_EQ(q[0], 8);
   EXPECT_FLOAT_EQ(q[1], 9);
   EXPECT_FLOAT_EQ(q[2], 13);
   float scratch[3], value = 0;
   const std::uint8_t mask[3] = {1, 1, 0};
-  EXPECT_EQ(head.best_action(out, mask, scratch, &value), 1);  // 13 is masked
+  EXPECT_EQ(head.best_action(out, nullptr, mask, scratch, &value), 1);  // 13 is masked
   EXPECT_FLOAT_EQ(value, 9);
   // dQ_1/d[A_0, A_1, A_2, V] = [-1/3, 2/3, -1/3, 1], times dL/dQ = 3.
   const float g = 3;
@@ -53,11 +53,11 @@ TEST(QHead, BranchingValuesByHand) {
   ASSERT_EQ(head.components(), 2);
   const float out[7] = {1, 0, 3, 6, 2, 2, 5};
   float qc[2];
-  head.component_values(out, 2 + 3 * 1, qc);  // m_0 = 2, m_1 = 1
+  head.component_values(out, nullptr, 2 + 3 * 1, qc);  // m_0 = 2, m_1 = 1
   EXPECT_FLOAT_EQ(qc[0], 4);
   EXPECT_FLOAT_EQ(qc[1], 0);
   float q[9];
-  head.joint_values(out, q);
+  head.joint_values(out, nullptr, q);
   for (int m1 = 0; m1 < 3; ++m1) {
     for (int m0 = 0; m0 < 3; ++m0) {
       const float q0[3] = {-2, 1, 4}, q1[3] = {0, 0, 3};
@@ -68,10 +68,10 @@ TEST(QHead, BranchingValuesByHand) {
   // of the ties at (4 + 0) / 2 with (2, 1) = 5.
   float scratch[9], value = 0;
   std::uint8_t mask[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
-  EXPECT_EQ(head.best_action(out, mask, scratch, &value), 8);
+  EXPECT_EQ(head.best_action(out, nullptr, mask, scratch, &value), 8);
   EXPECT_FLOAT_EQ(value, 3.5f);
   mask[8] = 0;
-  EXPECT_EQ(head.best_action(out, mask, scratch, &value), 2);
+  EXPECT_EQ(head.best_action(out, nullptr, mask, scratch, &value), 2);
   EXPECT_FLOAT_EQ(value, 2.0f);
   // dL/d out for dL/dQ_0 = 3, dL/dQ_1 = 6 at a = (2, 1): V gets 9; branch 0 [-1, -1, 2];
   // branch 1 [-2, 4, -2].
@@ -103,7 +103,7 @@ TEST(QHead, BackwardThroughTheNetworkMatchesFiniteDifferences) {
       double total = 0;
       for (int j = 0; j < 2; ++j) {
         float qc[2] = {0, 0};
-        head.component_values(w.output().col(j).data(), actions[j], qc);
+        head.component_values(w.output().col(j).data(), nullptr, actions[j], qc);
         for (int u = 0; u < head.components(); ++u) total += coef[u] * qc[u];
       }
       return total;

@@ -47,6 +47,9 @@ class Game {
   // A joint action as a mixed-radix number over these digit sizes, the first digit least
   // significant (their product is num_distinct_actions()); one digit when not factored.
   virtual std::vector<int> action_factors() const { return {num_distinct_actions()}; }
+  // Where the observation holds a prior value per joint action (num_distinct_actions()
+  // values, e.g. each action's one-step reward), or -1 when it holds none.
+  virtual int action_prior_offset() const { return -1; }
   virtual int observation_size() const = 0;
   virtual int horizon_slots() const = 0;
 };

@@ -38,15 +38,11 @@ namespace uavnav::experiments {
 
 enum class ActionSet { kSafe, kValid };
 enum class Shaping { kCoverage, kNone };
-enum class Features { kMoves, kEnv };
+enum class Features { kMoves, kEnv, kLookahead };
 ActionSet parse_action_set(const std::string& name);  // "safe" | "valid"; ConfigError
 std::string action_set_name(ActionSet set);
 Shaping parse_shaping(const std::string& name);    // "coverage" | "none"; ConfigError
-Features parse_features(const std::string& name);  // "moves" | "env"; ConfigError
-
-// The agent's observation of `state` (size agent_observation_size(game, features)).
-int agent_observation_size(const env::UavGame& game, Features features);
-void agent_observation(const env::UavState& state, Features features, std::span<float> out);
+Features parse_features(const std::string& name);  // "moves" | "env" | "lookahead"; ConfigError
 
 // The agent's choices: agent.action_set, agent.reward_shaping, agent.features.
 struct AgentView {
@@ -54,6 +50,15 @@ struct AgentView {
   Shaping shaping = Shaping::kCoverage;
   Features features = Features::kMoves;
 };
+
+// The agent's observation of `state` (size agent_observation_size(game, features)).
+// "lookahead" appends the one-step reward (shaped as view.shaping) of every joint action of
+// the agent's set (0 for the others), computed on `scratch` (a state of the same game).
+int agent_observation_size(const env::UavGame& game, Features features);
+void agent_observation(const env::UavState& state, const AgentView& view, std::span<float> out,
+                       env::UavState* scratch = nullptr);
+// Where the lookahead values start in the observation; -1 for the other features.
+int lookahead_offset(const env::UavGame& game, Features features);
 AgentView agent_view(const AgentConfig& config);  // ConfigError on unknown names
 
 // The agent's mask for `state` (size num_distinct_actions()).
@@ -68,9 +73,7 @@ class AgentState final : public env::State {
   double apply_action(int joint_action) override;
   bool is_terminal() const override { return base_->is_terminal(); }
   int time_slot() const override { return base_->time_slot(); }
-  void observation(std::span<float> out) const override {
-    agent_observation(*base_, view_.features, out);
-  }
+  void observation(std::span<float> out) const override;
   std::unique_ptr<env::State> clone() const override;
   void copy_from(const env::State& other) override;
   const env::UavState& base() const { return *base_; }
@@ -80,6 +83,7 @@ class AgentState final : public env::State {
   std::unique_ptr<env::UavState> base_;
   AgentView view_;
   mutable std::vector<std::uint8_t> scratch_;
+  std::unique_ptr<env::UavState> lookahead_;  // features = lookahead: the one-step clone
 };
 
 class AgentGame final : public env::Game {
@@ -89,6 +93,7 @@ class AgentGame final : public env::Game {
   void reset(env::State& state, std::uint64_t episode_seed) const override;
   int num_distinct_actions() const override { return game_.num_distinct_actions(); }
   std::vector<int> action_factors() const override { return game_.action_factors(); }
+  int action_prior_offset() const override { return lookahead_offset(game_, view_.features); }
   int observation_size() const override { return agent_observation_size(game_, view_.features); }
   int horizon_slots() const override { return game_.horizon_slots(); }
   const env::UavGame& uav_game() const { return game_; }
@@ -113,6 +118,7 @@ class ModelPolicy final : public env::Policy {
   rl::QHead head_;
   std::vector<std::uint8_t> mask_;
   std::vector<float> scratch_;
+  std::unique_ptr<env::UavState> lookahead_;
 };
 
 }  // namespace uavnav::experiments

@@ -96,7 +96,8 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
 AgentView model_view(const rl::ModelMeta& meta, const std::string& source);
 // The output head a model was trained with (its config's agent.head, over the game's action
 // factors); InputError when it does not fit the network.
-rl::QHead model_head(const rl::ModelMeta& meta, const env::Game& game, const std::string& source);
+rl::QHead model_head(const rl::ModelMeta& meta, const env::UavGame& game,
+                     const std::string& source);
 
 // The model file of a model directory (DIR/model.uavnav), or the path itself if a file.
 std::string model_file_path(const std::string& dir_or_file);

@@ -44,7 +44,8 @@ void validate_agent_config(const AgentConfig& config);
 // Network shape {obs, hidden_units x hidden_layers, outputs} (outputs: QHead::output_size()).
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int outputs);
 // The head agent.head makes for a game's action factors ({num_actions} when not factored).
-QHead make_head(const AgentConfig& config, std::vector<int> action_factors);
+QHead make_head(const AgentConfig& config, std::vector<int> action_factors,
+                int prior_offset = -1);
 
 // What an agent of this shape allocates, estimated from the config (networks, optimiser,
 // workspaces, replay memory), and the check that it stays below kMaxAgentBytes: run before
@@ -85,9 +86,10 @@ class DqnAgent {
  public:
   // theta from derive_seed(seed, Stream::kNetworkInit); theta^- = theta (Alg. 1, step 1).
   // action_factors: the branch sizes of a joint action (empty: {num_actions}); a branching
-  // head needs them.
+  // head needs them. action_prior_offset: where the observation's per-action prior starts
+  // (Game::action_prior_offset(); -1: none; rl/q_head.hpp).
   DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions, std::uint64_t seed,
-           std::vector<int> action_factors = {});
+           std::vector<int> action_factors = {}, int action_prior_offset = -1);
 
   // Sets what depends on the training progress: the importance exponent beta of prioritized
   // replay, annealed linearly from agent.priority_beta_start at episode 0 to 1 at the last.

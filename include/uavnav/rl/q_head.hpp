@@ -12,6 +12,11 @@
 // The loss sees the head's components of the chosen action: Q(s, a) itself for joint and
 // dueling, the branch values Q_u(s, m_u) for branching (each regressed to the common target,
 // BDQ's mean-operator loss).
+// An action prior (prior_offset >= 0): the network's input holds a value r(s, a) per joint
+// action from index prior_offset on (for the UAV game: each action's one-step reward,
+// agent.features = "lookahead"), and every Q above becomes r(s, a) + that Q (every
+// component too), so the network learns only what a one-step lookahead misses; the prior is
+// an input, not a parameter, so the gradients are those of the head without it.
 #pragma once
 
 #include <cstdint>
@@ -29,7 +34,7 @@ class QHead {
  public:
   // factors: the branch sizes M_u (their product is the number of joint actions); a joint or
   // dueling head may be given {num_actions}.
-  QHead(HeadKind kind, std::vector<int> factors);
+  QHead(HeadKind kind, std::vector<int> factors, int prior_offset = -1);
 
   HeadKind kind() const { return kind_; }
   int num_actions() const { return num_actions_; }
@@ -38,17 +43,20 @@ class QHead {
   int components() const { return kind_ == HeadKind::kBranching ? num_branches() : 1; }
   int num_branches() const { return static_cast<int>(factors_.size()); }
   const std::vector<int>& factors() const { return factors_; }
+  int prior_offset() const { return prior_offset_; }
 
-  // Q(s, a) for every joint action from one output column `out` (size output_size()).
-  void joint_values(const float* out, float* q) const;
+  // Every method reads one output column `out` (output_size() values) and the network input
+  // `in` of the same state (read only with a prior).
+  // Q(s, a) for every joint action.
+  void joint_values(const float* out, const float* in, float* q) const;
   // The masked argmax of Q(s, .) (ties: lowest index), -1 when no action is valid; the value
   // in *value. `scratch` holds num_actions() floats.
-  int best_action(const float* out, std::span<const std::uint8_t> mask, float* scratch,
-                  float* value) const;
+  int best_action(const float* out, const float* in, std::span<const std::uint8_t> mask,
+                  float* scratch, float* value) const;
   // Q(s, a) of one joint action.
-  float value(const float* out, int action) const;
+  float value(const float* out, const float* in, int action) const;
   // The components of action `action` (components() values).
-  void component_values(const float* out, int action, float* qc) const;
+  void component_values(const float* out, const float* in, int action, float* qc) const;
   // dL/d out (output_size() values, overwritten) from dL/d components of `action`.
   void component_backward(int action, const float* dqc, float* dout) const;
 
@@ -56,6 +64,7 @@ class QHead {
   HeadKind kind_;
   std::vector<int> factors_;
   std::vector<int> branch_offset_;  // branching: first output of branch u (after V)
+  int prior_offset_ = -1;
   int num_actions_ = 0;
   int output_size_ = 0;
 };
