@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The learning agents against the whole ladder of baselines, per seed (README, docs/agents.md).
 
-For each seed S: `uavnav train --algo dqn-replay|dqn --points P --seed S`, then
+For each seed S: `uavnav train --algo A --points P --seed S` for every agent A (`--agents`;
+dqn-replay and dqn by default, uavnav too), then
 `uavnav evaluate --model DIR --episodes N --seed S` and
 `uavnav simulate --policy B --points P --episodes N --seed S` for every baseline B (the same
 test episodes on the same graph). Prints a Markdown table of mean +- 95% CI over the N test
@@ -49,6 +50,9 @@ def main():
     ap.add_argument("--episodes", type=int, default=100, help="test episodes")
     ap.add_argument("--out", default="results/agents")
     ap.add_argument("--set", action="append", default=[], dest="sets")
+    ap.add_argument("--agents", nargs="+", default=list(AGENTS))
+    ap.add_argument("--baselines", nargs="+", default=list(BASELINES),
+                    help="policies of `uavnav simulate`; planner gives the gap to the planner")
     args = ap.parse_args()
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -56,7 +60,7 @@ def main():
     common = ["--points", str(args.points)] + sets
     rows, timing = [], {}
     for seed in args.seeds:
-        for algo in AGENTS:
+        for algo in args.agents:
             model = out / f"{algo}-{seed}"
             subprocess.run([args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
                             str(model), "--quiet"] + common, check=True,
@@ -65,7 +69,7 @@ def main():
             r = run_json([args.uavnav, "evaluate", "--model", str(model), "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"])
             rows.append((seed, algo, r["metrics"]))
-        for policy in BASELINES:
+        for policy in args.baselines:
             r = run_json([args.uavnav, "simulate", "--policy", policy, "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"] + common)
             rows.append((seed, policy, r["metrics"]))
@@ -81,10 +85,11 @@ def main():
     by = {(seed, policy): m for seed, policy, m in rows}
     print("\nPaired over the seeds: agent minus baseline (for AoI: baseline minus agent), "
           "mean ± 95% CI; positive = the agent is better.\n")
-    print("| agent | baseline | " + " | ".join(label for _, label, _ in METRICS) + " |")
-    print("|---|---|" + "---|" * len(METRICS))
-    for agent in AGENTS:
-        for base in BASELINES:
+    print("| agent | baseline | " + " | ".join(label for _, label, _ in METRICS) +
+          " | reward (% of baseline) | EE (% of baseline) |")
+    print("|---|---|" + "---|" * (len(METRICS) + 2))
+    for agent in args.agents:
+        for base in args.baselines:
             cells = []
             for k, _, d in METRICS:
                 sign = -1.0 if k == "mean_aoi" else 1.0
@@ -92,9 +97,19 @@ def main():
                          for s in args.seeds]
                 mean, ci = paired(diffs)
                 cells.append(f"{mean:+.{d}f} ± {ci:.{d}f}")
+            # The same gaps in percent of the baseline's mean over the seeds.
+            for k, _, d in METRICS:
+                if k == "mean_aoi":
+                    continue
+                ref = sum(by[(s, base)][k]["mean"] for s in args.seeds) / len(args.seeds)
+                diffs = [(by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"]) / abs(ref) * 100
+                         for s in args.seeds]
+                mean, ci = paired(diffs)
+                cells.append(f"{mean:+.1f} % ± {ci:.1f} %")
             print(f"| {agent} | {base} | " + " | ".join(cells) + " |")
-    walls = [v for k, v in timing.items() if k.startswith("dqn-replay")]
-    print(f"\ndqn-replay training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
+    for agent in args.agents:
+        walls = [v for k, v in timing.items() if k.startswith(agent + "-")]
+        print(f"\n{agent} training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
     return 0
 
 

@@ -21,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 STYLE = {
     "dqn-replay": dict(color="tab:blue", marker="o", label="DQN with replay (proposed)"),
     "dqn": dict(color="tab:orange", marker="s", label="Baseline DQN"),
+    "uavnav": dict(color="tab:cyan", marker="D", label="uavnav agent (docs/agents.md)"),
     # Baselines dashed, so that the agents stand out.
     "greedy": dict(color="tab:green", marker="^", linestyle="--", label="Greedy (paper)"),
     "greedy-shaped": dict(color="tab:olive", marker="v", linestyle="--",

@@ -237,6 +237,13 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
     throw std::invalid_argument("DqnAgent: action factors do not multiply to num_actions");
   }
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
+  if (action_prior_offset >= 0) {
+    // With an action prior the network learns a correction to it: the output layer starts
+    // at 0, so the untrained agent acts on the prior alone (greedy on the one-step reward).
+    const int last = online_.num_layers() - 1;
+    online_.params().segment(online_.weight_offset(last),
+                             online_.num_params() - online_.weight_offset(last)).setZero();
+  }
   target_.params() = online_.params();
   valid_.reserve(num_actions);
   if (replay_kind_ == ReplayKind::kPrioritized) memory_.enable_priorities();
