@@ -42,6 +42,42 @@ def run_json(cmd):
     return json.loads(out)
 
 
+def print_tables(rows, seeds, agents, baselines, timing):
+    print("| seed | policy | " + " | ".join(label for _, label, _ in METRICS) + " |")
+    print("|---|---|" + "---|" * len(METRICS))
+    for seed, policy, m in rows:
+        cells = [f"{m[k]['mean']:.{d}f} ± {m[k]['ci95']:.{d}f}" for k, _, d in METRICS]
+        print(f"| {seed} | {policy} | " + " | ".join(cells) + " |")
+    by = {(seed, policy): m for seed, policy, m in rows}
+    print("\nPaired over the seeds: agent minus baseline (for AoI: baseline minus agent), "
+          "mean ± 95% CI; positive = the agent is better.\n")
+    print("| agent | baseline | " + " | ".join(label for _, label, _ in METRICS) +
+          " | reward (% of baseline) | EE (% of baseline) |")
+    print("|---|---|" + "---|" * (len(METRICS) + 2))
+    for agent in agents:
+        for base in baselines:
+            cells = []
+            for k, _, d in METRICS:
+                sign = -1.0 if k == "mean_aoi" else 1.0
+                diffs = [sign * (by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"])
+                         for s in seeds]
+                mean, ci = paired(diffs)
+                cells.append(f"{mean:+.{d}f} ± {ci:.{d}f}")
+            # The same gaps in percent of the baseline's mean over the seeds.
+            for k, _, d in METRICS:
+                if k == "mean_aoi":
+                    continue
+                ref = sum(by[(s, base)][k]["mean"] for s in seeds) / len(seeds)
+                diffs = [(by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"]) / abs(ref) * 100
+                         for s in seeds]
+                mean, ci = paired(diffs)
+                cells.append(f"{mean:+.1f} % ± {ci:.1f} %")
+            print(f"| {agent} | {base} | " + " | ".join(cells) + " |")
+    for agent in agents:
+        walls = [v for k, v in timing.items() if k.startswith(agent + "-")]
+        print(f"\n{agent} training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--uavnav", default="build/uavnav")
@@ -53,7 +89,22 @@ def main():
     ap.add_argument("--agents", nargs="+", default=list(AGENTS))
     ap.add_argument("--baselines", nargs="+", default=list(BASELINES),
                     help="policies of `uavnav simulate`; planner gives the gap to the planner")
+    ap.add_argument("--from-json", nargs="+", default=[], metavar="FILE",
+                    help="print the tables of earlier runs (agents.json files, e.g. of seed "
+                         "ranges run in parallel) instead of running anything")
     args = ap.parse_args()
+    if args.from_json:
+        rows, timing = [], {}
+        for f in args.from_json:
+            data = json.loads(pathlib.Path(f).read_text())
+            rows += [(r["seed"], r["policy"], r["metrics"]) for r in data["rows"]]
+            timing.update(data["training_wall_s"])
+        rows.sort(key=lambda r: r[0])  # by seed, each seed in its file's order
+        seeds = sorted({s for s, _, _ in rows})
+        agents = [a for a in args.agents if any(p == a for _, p, _ in rows)]
+        baselines = [b for b in args.baselines if any(p == b for _, p, _ in rows)]
+        print_tables(rows, seeds, agents, baselines, timing)
+        return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sets = [x for s in args.sets for x in ("--set", s)]
@@ -77,39 +128,7 @@ def main():
         {"points": args.points, "episodes": args.episodes, "sets": args.sets,
          "training_wall_s": timing,
          "rows": [{"seed": s, "policy": p, "metrics": m} for s, p, m in rows]}, indent=1))
-    print("| seed | policy | " + " | ".join(label for _, label, _ in METRICS) + " |")
-    print("|---|---|" + "---|" * len(METRICS))
-    for seed, policy, m in rows:
-        cells = [f"{m[k]['mean']:.{d}f} ± {m[k]['ci95']:.{d}f}" for k, _, d in METRICS]
-        print(f"| {seed} | {policy} | " + " | ".join(cells) + " |")
-    by = {(seed, policy): m for seed, policy, m in rows}
-    print("\nPaired over the seeds: agent minus baseline (for AoI: baseline minus agent), "
-          "mean ± 95% CI; positive = the agent is better.\n")
-    print("| agent | baseline | " + " | ".join(label for _, label, _ in METRICS) +
-          " | reward (% of baseline) | EE (% of baseline) |")
-    print("|---|---|" + "---|" * (len(METRICS) + 2))
-    for agent in args.agents:
-        for base in args.baselines:
-            cells = []
-            for k, _, d in METRICS:
-                sign = -1.0 if k == "mean_aoi" else 1.0
-                diffs = [sign * (by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"])
-                         for s in args.seeds]
-                mean, ci = paired(diffs)
-                cells.append(f"{mean:+.{d}f} ± {ci:.{d}f}")
-            # The same gaps in percent of the baseline's mean over the seeds.
-            for k, _, d in METRICS:
-                if k == "mean_aoi":
-                    continue
-                ref = sum(by[(s, base)][k]["mean"] for s in args.seeds) / len(args.seeds)
-                diffs = [(by[(s, agent)][k]["mean"] - by[(s, base)][k]["mean"]) / abs(ref) * 100
-                         for s in args.seeds]
-                mean, ci = paired(diffs)
-                cells.append(f"{mean:+.1f} % ± {ci:.1f} %")
-            print(f"| {agent} | {base} | " + " | ".join(cells) + " |")
-    for agent in args.agents:
-        walls = [v for k, v in timing.items() if k.startswith(agent + "-")]
-        print(f"\n{agent} training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
+    print_tables(rows, args.seeds, args.agents, args.baselines, timing)
     return 0
 
 
