@@ -183,10 +183,17 @@ TEST(Dqn, NoAllocationPerTrainingStep) {
   GTEST_SKIP() << "malloc counting needs glibc without sanitizers";
 #else
   ToyGame game;
-  for (const Algo algo : {Algo::kDqnReplay, Algo::kDqn}) {
+  for (const Algo algo : {Algo::kDqnReplay, Algo::kDqn, Algo::kUavnav}) {
     AgentConfig c = toy_config();
     c.target_sync_steps = 7;  // syncs and refreshes inside the measured episodes
-    DqnAgent agent(algo, c, game.observation_size(), game.num_distinct_actions(), 1);
+    if (algo == Algo::kUavnav) {  // every component on
+      c.target = "double";
+      c.head = "branching";
+      c.n_step = 3;
+      c.replay = "prioritized";
+    }
+    DqnAgent agent(algo, c, game.observation_size(), game.num_distinct_actions(), 1,
+                   game.action_factors());
     Trainer trainer(game, agent, 1);
     for (int e = 0; e < 5; ++e) trainer.run_episode(e);  // past learn_start_steps
     g_mallocs = 0;
