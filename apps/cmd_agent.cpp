@@ -56,9 +56,10 @@ void register_agent_commands(CLI::App& app) {
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand(
       "train", "Train a DQN agent (Algorithm 1, step 2) and write a model directory");
-  train->add_option("--algo", t->algo,
-                    "dqn-replay (the paper's proposal) | dqn (its baseline) | uavnav (Double DQN, "
-                    "dueling, n-step, prioritized replay; section [agent_uavnav])")
+  train
+      ->add_option("--algo", t->algo,
+                   "dqn-replay (the paper's proposal) | dqn (its baseline) | uavnav (Double DQN, "
+                   "dueling, n-step, prioritized replay; section [agent_uavnav])")
       ->check(CLI::IsMember({"dqn-replay", "dqn", "uavnav"}))
       ->capture_default_str();
   train->add_option("--points", t->points, "|P|: overrides scenario.num_points")
@@ -70,8 +71,9 @@ void register_agent_commands(CLI::App& app) {
   add_seed_option(train, t->seed, "run seed: graph, network init, training episodes");
   train->add_option("--out", t->out, "output directory (model, config, training.csv)")->required();
   train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
-  train->add_option("--checkpoint-every", t->checkpoint_every,
-                    "episodes between checkpoints; 0 = auto: 25, or episodes / 16 when more")
+  train
+      ->add_option("--checkpoint-every", t->checkpoint_every,
+                   "episodes between checkpoints; 0 = auto: 25, or episodes / 16 when more")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   train->add_flag("--quiet", t->quiet, "no progress output");

@@ -136,8 +136,8 @@ BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 4);
 void BM_UavnavTrainingEpisode(benchmark::State& st) {
   uavnav::Config c;
   const uavnav::env::UavGame game(c, 1);
-  const uavnav::experiments::AgentGame agent_game(
-      game, uavnav::experiments::agent_view(c.agent_uavnav));
+  const uavnav::experiments::AgentGame agent_game(game,
+                                                  uavnav::experiments::agent_view(c.agent_uavnav));
   DqnAgent agent(Algo::kUavnav, c.agent_uavnav, agent_game.observation_size(),
                  agent_game.num_distinct_actions(), 1, agent_game.action_factors());
   uavnav::rl::Trainer trainer(agent_game, agent, 1);

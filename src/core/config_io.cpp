@@ -104,60 +104,66 @@ constexpr Section kSections[] = {
 #section "." #name, [](Config & c) -> auto& { return c.section.name; }
 
 // The keys of an agent section; [agent] (the paper's agents) and [agent_uavnav] share them.
-#define UAVNAV_AGENT_ENTRIES(section) \
-      {UAVNAV_KEY(section, hidden_layers), closed(1, 16), \
-       "fully connected hidden layers (Sec. VI: 2)"}, \
-      {UAVNAV_KEY(section, hidden_units), closed(1, 4096), "units per hidden layer (Sec. VI: 100)"}, \
-      {UAVNAV_KEY(section, gamma), closed(0, 1), "discount factor (Table II: 0.7)"}, \
-      {UAVNAV_KEY(section, optimizer), {"adam", "sgd"}, "optimiser"}, \
-      {UAVNAV_KEY(section, learning_rate), open_closed(0, 10), "optimiser step size"}, \
-      {UAVNAV_KEY(section, momentum), closed_open(0, 1), "SGD momentum (sgd only)"}, \
-      {UAVNAV_KEY(section, loss), {"huber", "mse"}, "temporal-difference loss"}, \
-      {UAVNAV_KEY(section, replay_capacity), closed(1, 1e7), \
-       "M, replay memory size, transitions (Sec. VI: 200)"}, \
-      {UAVNAV_KEY(section, batch_size), closed(1, 65536), "transitions per update"}, \
-      {UAVNAV_KEY(section, target_sync_steps), closed(1, 1e7), \
-       "updates between copies of the online network to the target network"}, \
-      {UAVNAV_KEY(section, epsilon_start), closed(0, 1), "initial exploration probability"}, \
-      {UAVNAV_KEY(section, epsilon_end), closed(0, 1), "final exploration probability"}, \
-      {UAVNAV_KEY(section, epsilon_decay_episodes), closed(0, 1e7), \
-       "episodes of linear decay from epsilon_start to epsilon_end"}, \
-      {UAVNAV_KEY(section, epsilon_decay_max_fraction), closed(0, 1), \
-       "the decay is at most this fraction of agent.train_episodes (so a short budget still " \
-       "ends exploiting); 0 = no cap"}, \
+#define UAVNAV_AGENT_ENTRIES(section)                                                             \
+  {UAVNAV_KEY(section, hidden_layers), closed(1, 16),                                             \
+   "fully connected hidden layers (Sec. VI: 2)"},                                                 \
+      {UAVNAV_KEY(section, hidden_units), closed(1, 4096),                                        \
+       "units per hidden layer (Sec. VI: 100)"},                                                  \
+      {UAVNAV_KEY(section, gamma), closed(0, 1), "discount factor (Table II: 0.7)"},              \
+      {UAVNAV_KEY(section, optimizer), {"adam", "sgd"}, "optimiser"},                             \
+      {UAVNAV_KEY(section, learning_rate), open_closed(0, 10), "optimiser step size"},            \
+      {UAVNAV_KEY(section, momentum), closed_open(0, 1), "SGD momentum (sgd only)"},              \
+      {UAVNAV_KEY(section, loss), {"huber", "mse"}, "temporal-difference loss"},                  \
+      {UAVNAV_KEY(section, replay_capacity), closed(1, 1e7),                                      \
+       "M, replay memory size, transitions (Sec. VI: 200)"},                                      \
+      {UAVNAV_KEY(section, batch_size), closed(1, 65536), "transitions per update"},              \
+      {UAVNAV_KEY(section, target_sync_steps), closed(1, 1e7),                                    \
+       "updates between copies of the online network to the target network"},                     \
+      {UAVNAV_KEY(section, epsilon_start), closed(0, 1), "initial exploration probability"},      \
+      {UAVNAV_KEY(section, epsilon_end), closed(0, 1), "final exploration probability"},          \
+      {UAVNAV_KEY(section, epsilon_decay_episodes), closed(0, 1e7),                               \
+       "episodes of linear decay from epsilon_start to epsilon_end"},                             \
+      {UAVNAV_KEY(section, epsilon_decay_max_fraction), closed(0, 1),                             \
+       "the decay is at most this fraction of agent.train_episodes (so a short budget still "     \
+       "ends exploiting); 0 = no cap"},                                                           \
       {UAVNAV_KEY(section, train_episodes), closed(0, 1e7), "default training budget, episodes"}, \
-      {UAVNAV_KEY(section, learn_start_steps), closed(0, 1e9), \
-       "transitions collected before the first update"}, \
-      {UAVNAV_KEY(section, action_set), \
-       {"safe", "valid"}, \
+      {UAVNAV_KEY(section, learn_start_steps), closed(0, 1e9),                                    \
+       "transitions collected before the first update"},                                          \
+      {UAVNAV_KEY(section, action_set),                                                           \
+       {"safe", "valid"},                                                                         \
        "moves the agent chooses from: safe (valid and keeping (15)) or valid (all valid moves)"}, \
-      {UAVNAV_KEY(section, reward_shaping), \
-       {"coverage", "none"}, \
-       "coverage: the (16) penalty credited when a point is covered; none: as in the paper"}, \
-      {UAVNAV_KEY(section, features), \
-       {"moves", "env", "lookahead"}, \
-       "network input: moves (observation plus per-(UAV, move) features), env (observation) or " \
-       "lookahead (moves plus every joint action's one-step reward, added to its Q)"}, \
-      {UAVNAV_KEY(section, target), {"max", "double"}, \
-       "bootstrap: max (eq. 25, max over a' under the target network) or double (argmax under " \
-       "the online network, valued by the target network; van Hasselt et al. 2016)"}, \
-      {UAVNAV_KEY(section, head), {"joint", "dueling", "branching"}, \
-       "output layer: joint (one Q per joint action, Sec. VI), dueling (V + A - mean A) or " \
-       "branching (one dueling branch per UAV over its moves; Tavakoli et al. 2018)"}, \
-      {UAVNAV_KEY(section, n_step), closed(1, 1000), \
-       "n of the n-step return sum_k gamma^k R_{t+k} + gamma^n v(s_{t+n}) (1: eq. 25)"}, \
-      {UAVNAV_KEY(section, update_period), closed(1, 1000), \
-       "environment steps per gradient update (1: Alg. 1, one update every step)"}, \
-      {UAVNAV_KEY(section, replay), {"uniform", "prioritized"}, \
-       "minibatch draw: uniform (eq. 27) or prioritized (proportional to |TD error|^alpha, " \
-       "with importance weights; Schaul et al. 2016)"}, \
-      {UAVNAV_KEY(section, priority_alpha), closed(0, 1), \
-       "prioritized: exponent alpha of P(i) ~ p_i^alpha (0 = uniform)"}, \
-      {UAVNAV_KEY(section, priority_beta_start), closed(0, 1), \
-       "prioritized: importance-weight exponent at the first episode, annealed linearly to 1 " \
-       "at the last"}, \
-      {UAVNAV_KEY(section, priority_epsilon), open_closed(0, 1e6), \
-       "prioritized: p_i = |TD error_i| + this, so no transition is never drawn"}
+      {UAVNAV_KEY(section, reward_shaping),                                                       \
+       {"coverage", "none"},                                                                      \
+       "coverage: the (16) penalty credited when a point is covered; none: as in the paper"},     \
+      {UAVNAV_KEY(section, features),                                                             \
+       {"moves", "env", "lookahead"},                                                             \
+       "network input: moves (observation plus per-(UAV, move) features), env (observation) or "  \
+       "lookahead (moves plus every joint action's one-step reward, added to its Q)"},            \
+      {UAVNAV_KEY(section, target),                                                               \
+       {"max", "double"},                                                                         \
+       "bootstrap: max (eq. 25, max over a' under the target network) or double (argmax under "   \
+       "the online network, valued by the target network; van Hasselt et al. 2016)"},             \
+      {UAVNAV_KEY(section, head),                                                                 \
+       {"joint", "dueling", "branching"},                                                         \
+       "output layer: joint (one Q per joint action, Sec. VI), dueling (V + A - mean A) or "      \
+       "branching (one dueling branch per UAV over its moves; Tavakoli et al. 2018)"},            \
+      {UAVNAV_KEY(section, n_step), closed(1, 1000),                                              \
+       "n of the n-step return sum_k gamma^k R_{t+k} + gamma^n v(s_{t+n}) (1: eq. 25)"},          \
+      {UAVNAV_KEY(section, update_period), closed(1, 1000),                                       \
+       "environment steps per gradient update (1: Alg. 1, one update every step)"},               \
+      {UAVNAV_KEY(section, replay),                                                               \
+       {"uniform", "prioritized"},                                                                \
+       "minibatch draw: uniform (eq. 27) or prioritized (proportional to |TD error|^alpha, "      \
+       "with importance weights; Schaul et al. 2016)"},                                           \
+      {UAVNAV_KEY(section, priority_alpha), closed(0, 1),                                         \
+       "prioritized: exponent alpha of P(i) ~ p_i^alpha (0 = uniform)"},                          \
+      {UAVNAV_KEY(section, priority_beta_start), closed(0, 1),                                    \
+       "prioritized: importance-weight exponent at the first episode, annealed linearly to 1 "    \
+       "at the last"},                                                                            \
+  {                                                                                               \
+    UAVNAV_KEY(section, priority_epsilon), open_closed(0, 1e6),                                   \
+        "prioritized: p_i = |TD error_i| + this, so no transition is never drawn"                 \
+  }
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> kEntries = {

@@ -67,7 +67,8 @@ void agent_observation(const env::UavState& state, const AgentView& view, std::s
   if (features == Features::kLookahead) {
     // The one-step reward of every action of the agent's set, as the agent is paid it (shaped
     // or not): what greedy (greedy-shaped) ranks the actions by; 0 elsewhere and at the end.
-    if (scratch == nullptr) throw std::invalid_argument("agent_observation: lookahead needs a scratch state");
+    if (scratch == nullptr)
+      throw std::invalid_argument("agent_observation: lookahead needs a scratch state");
     const int offset = lookahead_offset(game, features);
     float* prior = out.data() + offset;
     const int n = game.num_distinct_actions();
@@ -80,9 +81,9 @@ void agent_observation(const env::UavState& state, const AgentView& view, std::s
         if (mask[a] == 0) continue;
         scratch->copy_from(state);
         const double r = scratch->apply_action(a);
-        prior[a] = static_cast<float>(
-            view.shaping == Shaping::kCoverage ? env::coverage_shaped_reward(*scratch, r, before)
-                                               : r);
+        prior[a] = static_cast<float>(view.shaping == Shaping::kCoverage
+                                          ? env::coverage_shaped_reward(*scratch, r, before)
+                                          : r);
       }
     }
   }
@@ -192,7 +193,6 @@ ModelPolicy::ModelPolicy(rl::Mlp net, AgentView view, std::string name, rl::QHea
       head_(std::move(head)),
       mask_(head_.num_actions()),
       scratch_(head_.num_actions()) {
-
   if (net_.output_size() != head_.output_size()) {
     throw std::invalid_argument("ModelPolicy: network outputs do not fit the head");
   }

@@ -405,21 +405,20 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         // The paper's agents train for the experiment's budget; the uavnav agent for its own
         // (agent_uavnav.train_episodes), except under --quick, a smoke test of the pipeline.
         job.train_episodes = !is_learning_algorithm(algorithm) ? 0
-                             : algorithm == "uavnav" && !quick
-                                 ? config.agent_uavnav.train_episodes
-                                 : budget.train_episodes;
+                             : algorithm == "uavnav" && !quick ? config.agent_uavnav.train_episodes
+                                                               : budget.train_episodes;
         job.test_episodes = budget.test_episodes;
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
-        const std::string identity =
-            (algorithm == "uavnav"                ? uavnav_config_text
-             : is_learning_algorithm(algorithm)   ? agent_config_text
-             : is_reference_algorithm(algorithm) ? planner_config_text
-                                                 : baseline_config_text) +
-            "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +
-            "\nseed=" + std::to_string(job.seed) + "\ntrain=" + std::to_string(job.train_episodes) +
-            "\ntest=" + std::to_string(job.test_episodes) +
-            "\ntrajectory=" + (job.record_trajectory ? "1" : "0");
+        const std::string identity = (algorithm == "uavnav"               ? uavnav_config_text
+                                      : is_learning_algorithm(algorithm)  ? agent_config_text
+                                      : is_reference_algorithm(algorithm) ? planner_config_text
+                                                                          : baseline_config_text) +
+                                     "\nversion=" UAVNAV_VERSION "\nalgorithm=" + algorithm +
+                                     "\nseed=" + std::to_string(job.seed) +
+                                     "\ntrain=" + std::to_string(job.train_episodes) +
+                                     "\ntest=" + std::to_string(job.test_episodes) +
+                                     "\ntrajectory=" + (job.record_trajectory ? "1" : "0");
         job.key = algorithm + "-" + hex16(fnv1a64(identity));
         job.description = spec.name + " " + spec.axis + "=" + format_axis_value(value) + " " +
                           algorithm + " seed#" + std::to_string(s);

@@ -165,8 +165,8 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
   std::string ignored;
   for (auto it = mine.begin(); it != mine.end(); ++it) {
     if (*it != defaults[it.key()] && *it != trained[it.key()]) {
-      ignored += (ignored.empty() ? "" : ", ") + section + "." + it.key() + " = " +
-                 it->dump() + " (the model's: " + trained[it.key()].dump() + ")";
+      ignored += (ignored.empty() ? "" : ", ") + section + "." + it.key() + " = " + it->dump() +
+                 " (the model's: " + trained[it.key()].dump() + ")";
     }
   }
   if (!ignored.empty()) {

@@ -75,16 +75,15 @@ std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec
   const AgentView& view = training.view();
   const int every = std::max(1, job.train_episodes / kCurvePoints);
   *curve = nlohmann::json::array();
-  curve->push_back(
-      {{"episode", 0},
-       {"test_return", curve_return(game, agent.online(), view, agent.head(), job.algorithm, job.seed)}});
+  curve->push_back({{"episode", 0},
+                    {"test_return", curve_return(game, agent.online(), view, agent.head(),
+                                                 job.algorithm, job.seed)}});
   for (int e = 0; e < job.train_episodes; ++e) {
     training.run_episode(e);
     if ((e + 1) % every == 0 || e + 1 == job.train_episodes) {
-      curve->push_back(
-          {{"episode", e + 1},
-           {"test_return",
-            curve_return(game, agent.online(), view, agent.head(), job.algorithm, job.seed)}});
+      curve->push_back({{"episode", e + 1},
+                        {"test_return", curve_return(game, agent.online(), view, agent.head(),
+                                                     job.algorithm, job.seed)}});
     }
   }
   return std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm, agent.head());

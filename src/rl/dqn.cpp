@@ -197,8 +197,7 @@ float loss_and_slope(Loss loss, float d, float* slope) {
 }  // namespace
 
 DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
-                   std::uint64_t seed, std::vector<int> action_factors,
-                   int action_prior_offset)
+                   std::uint64_t seed, std::vector<int> action_factors, int action_prior_offset)
     : algo_(algo),
       config_((validate_agent_config(config),
                check_agent_memory(algo, config, obs_size, num_actions), config)),
@@ -220,8 +219,8 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       batch_(obs_size, batch_size_),
       online_ws_(online_, batch_size_),
       next_ws_(online_, target_kind_ == TargetKind::kDouble ? batch_size_ : 1),
-      actor_(online_, make_head(config, factors_or_joint(action_factors, num_actions),
-                                action_prior_offset)),
+      actor_(online_,
+             make_head(config, factors_or_joint(action_factors, num_actions), action_prior_offset)),
       target_actor_(online_, actor_.head()),
       targets_(Eigen::VectorXf::Zero(batch_size_)),
       td_abs_(Eigen::VectorXf::Zero(batch_size_)),
@@ -241,8 +240,9 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
     // With an action prior the network learns a correction to it: the output layer starts
     // at 0, so the untrained agent acts on the prior alone (greedy on the one-step reward).
     const int last = online_.num_layers() - 1;
-    online_.params().segment(online_.weight_offset(last),
-                             online_.num_params() - online_.weight_offset(last)).setZero();
+    online_.params()
+        .segment(online_.weight_offset(last), online_.num_params() - online_.weight_offset(last))
+        .setZero();
   }
   target_.params() = online_.params();
   valid_.reserve(num_actions);

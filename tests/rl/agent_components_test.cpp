@@ -140,8 +140,8 @@ TEST(SumTree, TotalsAndPrefixSearchByHand) {
   EXPECT_EQ(tree.find(3.999), 2);
   EXPECT_EQ(tree.find(4.0), 3);
   EXPECT_EQ(tree.find(9.999), 4);
-  EXPECT_EQ(tree.find(10.0), 4);   // clamped below the total
-  EXPECT_EQ(tree.find(-1.0), 0);   // clamped at 0
+  EXPECT_EQ(tree.find(10.0), 4);  // clamped below the total
+  EXPECT_EQ(tree.find(-1.0), 0);  // clamped at 0
   tree.set(4, 0.0);
   EXPECT_DOUBLE_EQ(tree.total(), 6);
   EXPECT_EQ(tree.find(100.0), 3);  // never an empty leaf

@@ -185,7 +185,7 @@ TEST(Dqn, NoAllocationPerTrainingStep) {
   ToyGame game;
   for (const Algo algo : {Algo::kDqnReplay, Algo::kDqn, Algo::kUavnav}) {
     AgentConfig c = toy_config();
-    c.target_sync_steps = 7;  // syncs and refreshes inside the measured episodes
+    c.target_sync_steps = 7;      // syncs and refreshes inside the measured episodes
     if (algo == Algo::kUavnav) {  // every component on
       c.target = "double";
       c.head = "branching";

@@ -44,8 +44,7 @@ void validate_agent_config(const AgentConfig& config);
 // Network shape {obs, hidden_units x hidden_layers, outputs} (outputs: QHead::output_size()).
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int outputs);
 // The head agent.head makes for a game's action factors ({num_actions} when not factored).
-QHead make_head(const AgentConfig& config, std::vector<int> action_factors,
-                int prior_offset = -1);
+QHead make_head(const AgentConfig& config, std::vector<int> action_factors, int prior_offset = -1);
 
 // What an agent of this shape allocates, estimated from the config (networks, optimiser,
 // workspaces, replay memory), and the check that it stays below kMaxAgentBytes: run before

@@ -2,8 +2,9 @@
 // layers, a linear output with one Q-value per joint action (Sec. VI: 2 x 100 hidden units).
 // Batches are matrix columns; the matrix products run on detail::gemm (simd_kernels.hpp), so
 // a state's Q-values are the same bits alone or in a batch, on any x86-64 CPU. All buffers
-// are allocated once; forward and backward do not allocate. The TD loss of eq. (27) touches only the chosen action's output, so the output
-// layer's forward (training) and backward are computed for that row alone.
+// are allocated once; forward and backward do not allocate. The TD loss of eq. (27) touches only
+// the chosen action's output, so the output layer's forward (training) and backward are computed
+// for that row alone.
 #pragma once
 
 #include <Eigen/Core>
