@@ -73,7 +73,7 @@ void register_agent_commands(CLI::App& app) {
   train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
   train
       ->add_option("--checkpoint-every", t->checkpoint_every,
-                   "episodes between checkpoints; 0 = auto: 25, or episodes / 16 when more")
+                   "episodes between checkpoints; 0 = auto: 25, or episodes / 4 when more")
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   train->add_flag("--quiet", t->quiet, "no progress output");

@@ -122,11 +122,11 @@ TrainResult train(const TrainOptions& o) {
   const int episodes = o.episodes > 0 ? o.episodes : agent_section.train_episodes;
   if (episodes < 1) throw ConfigError("--episodes must be >= 1");
   if (o.checkpoint_every < 0) throw ConfigError("--checkpoint-every must be >= 0 (0: auto)");
-  // Auto: every 25 episodes, but at most about 16 checkpoints a run (a checkpoint holds the
-  // replay memory: 63 MB for agent_uavnav's, which written every 25 episodes would cost more
-  // than the training).
+  // Auto: every 25 episodes, but at most about 4 checkpoints a run: a checkpoint holds the
+  // replay memory (114 MB for the uavnav agent's; 16 of them cost 24 s against its 33 s of
+  // training), and resuming redoes at most a quarter of the run.
   const int checkpoint_every =
-      o.checkpoint_every > 0 ? o.checkpoint_every : std::max(25, (episodes + 15) / 16);
+      o.checkpoint_every > 0 ? o.checkpoint_every : std::max(25, (episodes + 3) / 4);
   agent_section.train_episodes = episodes;
   validate_config(config);
   rl::validate_agent_config(agent_section);
