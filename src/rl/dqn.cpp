@@ -104,7 +104,7 @@ std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size
   const std::uint64_t memory =
       algo == Algo::kDqn ? 1 : static_cast<std::uint64_t>(c.replay_capacity);
   // Online, target, gradient and the optimiser's two moments; workspaces per layer and batch
-  // column; per transition two observations, the next mask and four scalars.
+  // column.
   const std::uint64_t network =
       5 * params * sizeof(float) + 3 * batch * (widest + obs_size) * shape.size() * sizeof(float);
   // Per transition two observations, the next mask, five scalars and the priority tree.
