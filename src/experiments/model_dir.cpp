@@ -56,10 +56,15 @@ nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
                : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
           {"features", agent.features},
           {"feature_fields",
-           view.features == Features::kMoves
-               ? "then per UAV u, per move k: exists, data waiting at the target, target AoI, "
-                 "target unvisited, target is b, link length / (v_max slot)"
-               : "none"},
+           view.features == Features::kEnv
+               ? "none"
+               : std::string("then per UAV u, per move k: exists, data waiting at the target, "
+                             "target AoI, target unvisited, target is b, link length / (v_max "
+                             "slot)") +
+                     (view.features == Features::kLookahead
+                          ? "; then per joint action a: its one-step reward (shaped as "
+                            "reward_shaping) when a is in the action set, else 0, added to Q(a)"
+                          : "")},
           {"agent_observation_size", agent_observation_size(game, view.features)},
           {"action_set", agent.action_set},
           {"reward_shaping", agent.reward_shaping},
