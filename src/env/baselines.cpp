@@ -83,11 +83,8 @@ int GreedyPolicy::select_action(const State& state) {
   std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
-    scratch_->copy_from(*uav);
-    double reward = scratch_->apply_action(static_cast<int>(a));
-    if (options_.coverage_shaping) {
-      reward = coverage_shaped_reward(*scratch_, reward, uncovered_before);
-    }
+    const double reward = one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping,
+                                          uncovered_before, *scratch_);
     const StepRecord& step = scratch_->last_step();
     bool take = best_action < 0 || reward > best_reward;
     if (!take && reward == best_reward) {

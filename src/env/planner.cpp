@@ -54,9 +54,8 @@ void RolloutPlanner::rank(const UavState& state, std::vector<Candidate>& out) {
   const int uncovered_before = shaped ? state.uncovered_points() : 0;
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
-    sim_->copy_from(state);
-    double reward = sim_->apply_action(static_cast<int>(a));
-    if (shaped) reward = coverage_shaped_reward(*sim_, reward, uncovered_before);
+    const double reward =
+        one_step_reward(state, static_cast<int>(a), shaped, uncovered_before, *sim_);
     const StepRecord& step = sim_->last_step();
     out.push_back({static_cast<int>(a), {reward, step.ee_bit_per_j, step.mean_normalised_aoi}});
   }

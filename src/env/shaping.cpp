@@ -13,4 +13,11 @@ double coverage_shaped_reward(const UavState& state, double reward, int uncovere
   return reward;
 }
 
+double one_step_reward(const UavState& state, int action, bool coverage_shaping,
+                       int uncovered_before, UavState& scratch) {
+  scratch.copy_from(state);
+  const double reward = scratch.apply_action(action);
+  return coverage_shaping ? coverage_shaped_reward(scratch, reward, uncovered_before) : reward;
+}
+
 }  // namespace uavnav::env

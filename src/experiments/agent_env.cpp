@@ -79,11 +79,8 @@ void agent_observation(const env::UavState& state, const AgentView& view, std::s
       const int before = state.uncovered_points();
       for (int a = 0; a < n; ++a) {
         if (mask[a] == 0) continue;
-        scratch->copy_from(state);
-        const double r = scratch->apply_action(a);
-        prior[a] = static_cast<float>(view.shaping == Shaping::kCoverage
-                                          ? env::coverage_shaped_reward(*scratch, r, before)
-                                          : r);
+        prior[a] = static_cast<float>(
+            env::one_step_reward(state, a, view.shaping == Shaping::kCoverage, before, *scratch));
       }
     }
   }

@@ -207,11 +207,10 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       loss_(parse_loss(config.loss)),
       target_kind_(parse_target(config.target)),
       replay_kind_(parse_replay(config.replay)),
-      gamma_(static_cast<float>(config.gamma)),
       gamma_n_(static_cast<float>(std::pow(config.gamma, config.n_step))),
-      online_(network_shape(
-          config, obs_size,
-          make_head(config, factors_or_joint(action_factors, num_actions)).output_size())),
+      head_(make_head(config, factors_or_joint(std::move(action_factors), num_actions),
+                      action_prior_offset)),
+      online_(network_shape(config, obs_size, head_.output_size())),
       target_(online_.layer_sizes()),
       optimizer_(parse_optimizer(config.optimizer), config.learning_rate, config.momentum,
                  online_.num_params()),
@@ -219,20 +218,19 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       batch_(obs_size, batch_size_),
       online_ws_(online_, batch_size_),
       next_ws_(online_, target_kind_ == TargetKind::kDouble ? batch_size_ : 1),
-      actor_(online_,
-             make_head(config, factors_or_joint(action_factors, num_actions), action_prior_offset)),
-      target_actor_(online_, actor_.head()),
+      actor_(online_, head_),
+      target_actor_(online_, head_),
       targets_(Eigen::VectorXf::Zero(batch_size_)),
       td_abs_(Eigen::VectorXf::Zero(batch_size_)),
       grad_(Eigen::VectorXf::Zero(online_.num_params())),
       scratch_(num_actions),
-      qc_(actor_.head().components()),
-      dqc_(actor_.head().components()),
+      qc_(head_.components()),
+      dqc_(head_.components()),
       pending_obs_(Eigen::MatrixXf::Zero(obs_size, config.n_step)),
       pending_actions_(config.n_step, 0),
       pending_rewards_(config.n_step, 0.0),
       best_next_(batch_size_, -1) {
-  if (actor_.head().num_actions() != num_actions) {
+  if (head_.num_actions() != num_actions) {
     throw std::invalid_argument("DqnAgent: action factors do not multiply to num_actions");
   }
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
@@ -356,7 +354,7 @@ void DqnAgent::double_values(const Batch& batch) {
     std::copy(next.begin(), next.end(), next_ws_.input().col(j).data());
   }
   forward(online_, next_ws_, n);
-  const QHead& head = actor_.head();
+  const QHead& head = head_;
   std::vector<int>& best = best_next_;
   std::fill(best.begin(), best.begin() + n, -1);
   for (int j = 0; j < n; ++j) {
@@ -377,7 +375,7 @@ double DqnAgent::general_loss(const Batch& batch) {
   // Every output through the head: the mean over samples (and head components) of the
   // weighted loss, dL/d outputs into the workspace for backward().
   const int n = batch.size;
-  const QHead& head = actor_.head();
+  const QHead& head = head_;
   const int c = head.components();
   const float scale = 1.0f / static_cast<float>(n * c);
   double total = 0.0;
@@ -409,7 +407,7 @@ double DqnAgent::update(const Batch& batch) {
   }
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
   double l = 0.0;
-  if (actor_.head().kind() == HeadKind::kJoint && actor_.head().prior_offset() < 0) {
+  if (head_.kind() == HeadKind::kJoint && head_.prior_offset() < 0) {
     // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
     const std::span<const int> actions(batch.actions.data(), n);
     forward_selected(online_, online_ws_, n, actions);

@@ -204,27 +204,18 @@ double td_loss(Loss loss, Workspace& ws, const Eigen::VectorXf& targets, int n,
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const float d = q[j] - targets[j];
+    // A weight of 1 multiplies exactly, so unweighted calls keep their bits.
+    const float w = weights != nullptr ? weights[j] : 1.0f;
+    double l = 0.0;
     if (loss == Loss::kMse) {
-      total += static_cast<double>(d) * d;
-      dq[j] = 2.0f * d * inv_n;
+      l = static_cast<double>(d) * d;
+      dq[j] = 2.0f * d * inv_n * w;
     } else {
       const float ad = std::fabs(d);
-      total += ad <= 1.0f ? 0.5 * static_cast<double>(d) * d : ad - 0.5;
-      dq[j] = (ad <= 1.0f ? d : std::copysign(1.0f, d)) * inv_n;
+      l = ad <= 1.0f ? 0.5 * static_cast<double>(d) * d : ad - 0.5;
+      dq[j] = (ad <= 1.0f ? d : std::copysign(1.0f, d)) * inv_n * w;
     }
-  }
-  if (weights != nullptr) {
-    // Separately, so the unweighted loss keeps its bits: total = sum_j w_j l_j.
-    total = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const float d = q[j] - targets[j];
-      const float ad = std::fabs(d);
-      const double l = loss == Loss::kMse ? static_cast<double>(d) * d
-                       : ad <= 1.0f       ? 0.5 * static_cast<double>(d) * d
-                                          : ad - 0.5;
-      total += weights[j] * l;
-      dq[j] *= weights[j];
-    }
+    total += static_cast<double>(w) * l;
   }
   return total / n;
 }

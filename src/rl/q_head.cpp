@@ -49,6 +49,9 @@ QHead::QHead(HeadKind kind, std::vector<int> factors, int prior_offset)
       output_size_ = num_actions_ + 1;
       break;
     case HeadKind::kBranching:
+      if (outputs - 1 > kMaxBranchOutputs || num_branches() > 64) {
+        throw std::invalid_argument("QHead: too many branches or moves");
+      }
       output_size_ = outputs;
       break;
   }
@@ -64,9 +67,29 @@ void QHead::joint_values(const float* out, const float* in, float* q) const {
     const float mean = sum / static_cast<float>(n);
     for (int a = 0; a < n; ++a) q[a] = (out[n] + out[a]) - mean;
   } else {
-    // Branching: Q(s, a) = mean_u Q_u(s, m_u), summed in branch order for every a.
-    for (int a = 0; a < n; ++a) q[a] = value(out, in, a);
-    return;  // value() added the prior
+    // Branching: the branch values Q_u(s, m) - prior once, then for every a
+    // Q(s, a) = mean_u (Q_u(s, m_u) + prior(a)), summed in branch order as value() does.
+    float branch_q[kMaxBranchOutputs];
+    for (int u = 0; u < num_branches(); ++u) {
+      const int m = factors_[u];
+      const float* adv = out + branch_offset_[u];
+      float sum = 0.0f;
+      for (int k = 0; k < m; ++k) sum += adv[k];
+      const float mean = sum / static_cast<float>(m);
+      for (int k = 0; k < m; ++k) branch_q[branch_offset_[u] - 1 + k] = (out[0] + adv[k]) - mean;
+    }
+    const float b = static_cast<float>(num_branches());
+    for (int a = 0; a < n; ++a) {
+      const float prior = prior_offset_ >= 0 ? in[prior_offset_ + a] : 0.0f;
+      float sum = 0.0f;
+      int rest = a;
+      for (int u = 0; u < num_branches(); ++u) {
+        sum += branch_q[branch_offset_[u] - 1 + rest % factors_[u]] + prior;
+        rest /= factors_[u];
+      }
+      q[a] = sum / b;
+    }
+    return;
   }
   if (prior_offset_ >= 0) {
     for (int a = 0; a < n; ++a) q[a] += in[prior_offset_ + a];

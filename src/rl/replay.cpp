@@ -43,10 +43,7 @@ int ReplayMemory::push(std::span<const float> obs, int action, float reward,
             next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_);
   next_ = (next_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
-  if (prioritized()) {
-    priorities_[i] = max_priority_;
-    tree_->set(i, max_priority_);
-  }
+  if (prioritized()) tree_->set(i, max_priority_);
   return i;
 }
 
@@ -69,12 +66,8 @@ void ReplayMemory::sample(Rng& rng, int n, Batch& out) const {
 
 void ReplayMemory::enable_priorities() {
   if (prioritized()) return;
-  priorities_.assign(capacity_, 0.0f);
   tree_ = std::make_unique<SumTree>(capacity_);
-  for (int i = 0; i < size_; ++i) {
-    priorities_[i] = max_priority_;
-    tree_->set(i, max_priority_);
-  }
+  for (int i = 0; i < size_; ++i) tree_->set(i, max_priority_);
 }
 
 void ReplayMemory::sample_prioritized(Rng& rng, int n, double beta, Batch& out) const {
@@ -86,7 +79,7 @@ void ReplayMemory::sample_prioritized(Rng& rng, int n, double beta, Batch& out) 
     const int i = tree_->find((j + rng.uniform()) * segment);
     gather(i, j, out);
     // (size P(i))^-beta with P(i) = p_i / total.
-    const double w = std::pow(static_cast<double>(size_) * priorities_[i] / total, -beta);
+    const double w = std::pow(static_cast<double>(size_) * tree_->priority(i) / total, -beta);
     out.weights[j] = static_cast<float>(w);
     max_weight = std::max(max_weight, w);
   }
@@ -99,7 +92,6 @@ void ReplayMemory::sample_prioritized(Rng& rng, int n, double beta, Batch& out) 
 
 void ReplayMemory::set_priority(int slot, double td_error_abs, double alpha, double epsilon) {
   const auto p = static_cast<float>(std::pow(td_error_abs + epsilon, alpha));
-  priorities_[slot] = p;
   tree_->set(slot, p);
   max_priority_ = std::max(max_priority_, p);
 }
@@ -109,11 +101,7 @@ void ReplayMemory::restore_priorities(std::span<const float> priorities, float m
     throw std::invalid_argument("restore_priorities: not prioritized or wrong size");
   }
   tree_->clear();
-  std::fill(priorities_.begin(), priorities_.end(), 0.0f);
-  for (int i = 0; i < size_; ++i) {
-    priorities_[i] = priorities[i];
-    tree_->set(i, priorities[i]);
-  }
+  for (int i = 0; i < size_; ++i) tree_->set(i, priorities[i]);
   max_priority_ = max_priority;
 }
 

@@ -205,8 +205,7 @@ TEST(PrioritizedReplay, ImportanceWeightsAndPriorityUpdateByHand) {
       EXPECT_NEAR(batch.weights[j], want, 1e-6);
       EXPECT_EQ(batch.rewards[j], static_cast<float>(batch.slots[j]));
     }
-    EXPECT_NE(batch.slots[2], 0);  // the last stratum [4, 6) lies in slot 2
-    EXPECT_EQ(batch.slots[2], 2);
+    EXPECT_EQ(batch.slots[2], 2);  // the last stratum [4, 6) lies in slot 2
   }
   // A new transition takes the maximum, 3.
   memory.push(s, 1, 5.0f, s, mask, true);

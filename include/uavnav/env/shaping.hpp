@@ -15,4 +15,11 @@ class UavState;
 // uncovered at its start (a constant of the episode).
 double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before);
 
+// One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
+// of the same game) becomes `state` with the legal joint action `action` played, and the
+// slot's reward is returned, coverage-shaped when `coverage_shaping` (uncovered_before:
+// state.uncovered_points(), passed so a caller trying every action counts it once).
+double one_step_reward(const UavState& state, int action, bool coverage_shaping,
+                       int uncovered_before, UavState& scratch);
+
 }  // namespace uavnav::env

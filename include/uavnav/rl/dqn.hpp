@@ -137,7 +137,7 @@ class DqnAgent {
   int obs_size() const { return obs_size_; }
   int num_actions() const { return num_actions_; }
   int batch_size() const { return batch_size_; }
-  const QHead& head() const { return actor_.head(); }
+  const QHead& head() const { return head_; }
   double priority_beta() const { return beta_; }
   Mlp& online() { return online_; }
   const Mlp& online() const { return online_; }
@@ -163,8 +163,8 @@ class DqnAgent {
   Loss loss_;
   TargetKind target_kind_;
   ReplayKind replay_kind_;
-  float gamma_;
   float gamma_n_;  // gamma^n, the bootstrap discount of an n-step transition
+  QHead head_;
   Mlp online_, target_;
   Optimizer optimizer_;
   ReplayMemory memory_;

@@ -32,6 +32,9 @@ std::string head_name(HeadKind kind);
 
 class QHead {
  public:
+  // Branching: at most this many moves over all branches (6 UAVs x 64 moves fit).
+  static constexpr int kMaxBranchOutputs = 512;
+
   // factors: the branch sizes M_u (their product is the number of joint actions); a joint or
   // dueling head may be given {num_actions}.
   QHead(HeadKind kind, std::vector<int> factors, int prior_offset = -1);

@@ -68,11 +68,11 @@ class ReplayMemory {
   // sample_prioritized() draws n slots stratified over the priority mass (segment j of n:
   // one rng.uniform()), with importance weights w = (size P(i))^-beta / max_batch w.
   void enable_priorities();
-  bool prioritized() const { return !priorities_.empty(); }
+  bool prioritized() const { return tree_ != nullptr; }
   void sample_prioritized(Rng& rng, int n, double beta, Batch& out) const;
   // p_slot = (|td_error| + epsilon)^alpha, held as a float so checkpoints keep its bits.
   void set_priority(int slot, double td_error_abs, double alpha, double epsilon);
-  float priority_at(int slot) const { return priorities_[slot]; }
+  float priority_at(int slot) const { return static_cast<float>(tree_->priority(slot)); }
   float max_priority() const { return max_priority_; }
   // Restores priorities from a checkpoint (size() values) and the running maximum.
   void restore_priorities(std::span<const float> priorities, float max_priority);
@@ -107,8 +107,7 @@ class ReplayMemory {
   Eigen::VectorXf next_values_;
   std::vector<std::uint8_t> done_;
   std::vector<std::uint8_t> next_masks_;
-  std::vector<float> priorities_;  // per slot, empty unless prioritized
-  std::unique_ptr<SumTree> tree_;
+  std::unique_ptr<SumTree> tree_;  // per-slot priorities (floats held as doubles); null: uniform
   float max_priority_ = 1.0f;
 };
 
