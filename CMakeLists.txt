@@ -80,9 +80,18 @@ uavnav_layer(rl)
 # Public: rl's headers hold Eigen matrices (the networks and the replay memory).
 target_link_libraries(uavnav_rl PUBLIC uavnav_env Eigen3::Eigen)
 target_compile_definitions(uavnav_rl PUBLIC EIGEN_MPL2_ONLY)
-# Its vector kernels must give the bits of its scalar one: no fused multiply-add.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/rl/simd_kernels.cpp PROPERTIES
-                            COMPILE_OPTIONS -ffp-contract=off)
+# Its vector kernels must give the bits of its scalar one: no fused multiply-add. One
+# translation unit per instruction set (src/rl/simd/kernels.hpp); the wider ones are compiled
+# for their instruction set and only called on a CPU that has it.
+set(uavnav_simd_dir ${PROJECT_SOURCE_DIR}/src/rl/simd)
+set_source_files_properties(${uavnav_simd_dir}/scalar.cpp ${uavnav_simd_dir}/sse2.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set_source_files_properties(${uavnav_simd_dir}/avx.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;-mavx")
+  set_source_files_properties(${uavnav_simd_dir}/avx512.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;-mavx512f")
+endif()
 
 uavnav_layer(experiments)
 target_link_libraries(uavnav_experiments PUBLIC uavnav_rl

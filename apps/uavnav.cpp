@@ -9,6 +9,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/version.hpp"
 #include "uavnav/experiments/job_runner.hpp"
+#include "uavnav/rl/simd_kernels.hpp"
 
 namespace {
 
@@ -25,6 +26,7 @@ int run(int argc, char** argv) {
   uavnav::cli::register_agent_commands(app);
   uavnav::cli::register_reproduce_commands(app);
   try {
+    uavnav::rl::detail::selected_simd_level();  // a bad UAVNAV_SIMD, before anything is written
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {  // a command's own non-zero status (reproduce: 3)
     return e.get_exit_code();

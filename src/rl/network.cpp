@@ -80,8 +80,8 @@ void dense_layer(const Mlp& net, int l, const Eigen::MatrixXf& in, Eigen::Matrix
                  bool relu) {
   const Eigen::Index rows = net.layer_sizes()[l + 1];
   const Eigen::Index cols = net.layer_sizes()[l];
-  detail::gemm(detail::best_simd_level(),
-               {net.weight(l).data(), rows, in.data(), 1, cols, out.data(), rows, rows, n, cols});
+  detail::selected_simd_kernels().gemm(
+      {net.weight(l).data(), rows, in.data(), 1, cols, out.data(), rows, rows, n, cols});
   const float* b = net.bias(l).data();
   for (int j = 0; j < n; ++j) {
     float* y = out.col(j).data();
@@ -171,7 +171,7 @@ void backward_selected(const Mlp& net, Workspace& ws, int n, std::span<const int
 void backward_layers(const Mlp& net, Workspace& ws, int top, int n, Eigen::VectorXf& grad) {
   const auto& sizes = net.layer_sizes();
   const int last = net.num_layers() - 1;
-  const detail::SimdLevel level = detail::best_simd_level();
+  const detail::SimdKernels& kernels = detail::selected_simd_kernels();
   for (int l = top; l >= 0; --l) {
     const auto delta = (l == last ? ws.output_grad_ : ws.delta_[l]).leftCols(n);
     Eigen::Map<Eigen::MatrixXf> gwl(grad.data() + net.weight_offset(l), sizes[l + 1], sizes[l]);
@@ -179,14 +179,14 @@ void backward_layers(const Mlp& net, Workspace& ws, int top, int n, Eigen::Vecto
     const Eigen::Index out = sizes[l + 1];
     const Eigen::Index in = sizes[l];
     // dW_l(i, k) = sum_j delta(i, j) act_l(k, j): B = act_l^T, read through its strides.
-    detail::gemm(level, {delta.data(), out, ws.act_[l].data(), in, 1, gwl.data(), out, out, in, n});
+    kernels.gemm({delta.data(), out, ws.act_[l].data(), in, 1, gwl.data(), out, out, in, n});
     gbl.noalias() = delta.rowwise().sum();
     if (l > 0) {
       // delta_{l-1} = W_l^T delta_l; the kernel reads A by columns, so W_l^T is copied first.
       Eigen::Map<Eigen::MatrixXf> wt(ws.transposed_.data(), in, out);
       wt.noalias() = net.weight(l).transpose();
       auto below = ws.delta_[l - 1].leftCols(n);
-      detail::gemm(level, {wt.data(), in, delta.data(), 1, out, below.data(), in, in, n, out});
+      kernels.gemm({wt.data(), in, delta.data(), 1, out, below.data(), in, in, n, out});
       relu_mask(ws.act_[l].data(), below.data(), below.size());  // leftCols: contiguous
     }
   }

@@ -15,7 +15,10 @@ OptimizerKind parse_optimizer(const std::string& name) {
 
 Optimizer::Optimizer(OptimizerKind kind, double learning_rate, double momentum,
                      Eigen::Index num_params)
-    : kind_(kind), lr_(learning_rate), momentum_(momentum), simd_level_(detail::best_simd_level()) {
+    : kind_(kind),
+      lr_(learning_rate),
+      momentum_(momentum),
+      kernels_(&detail::selected_simd_kernels()) {
   state_.m = Eigen::VectorXf::Zero(num_params);
   if (kind_ == OptimizerKind::kAdam) state_.v = Eigen::VectorXf::Zero(num_params);
 }
@@ -50,8 +53,7 @@ void Optimizer::step(Eigen::VectorXf& params, const Eigen::VectorXf& grad) {
   c.step_size = static_cast<float>(lr_ / (1.0 - state_.beta1_pow));
   c.inv_sqrt_bias_correction2 = static_cast<float>(1.0 / std::sqrt(1.0 - state_.beta2_pow));
   c.eps = static_cast<float>(kEps);
-  detail::adam_update(simd_level_, c, params.data(), state_.m.data(), state_.v.data(), grad.data(),
-                      params.size());
+  kernels_->adam(c, params.data(), state_.m.data(), state_.v.data(), grad.data(), params.size());
 }
 
 }  // namespace uavnav::rl

@@ -7,11 +7,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "cli_run.hpp"
+#include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 
 namespace uavnav::rl {
@@ -182,6 +188,74 @@ TEST(SimdKernels, RefuseALevelThisCpuCannotRun) {
     EXPECT_THROW(detail::gemm(SimdLevel::kAvx512, {&x, 1, &x, 1, 1, &x, 1, 1, 1, 1}),
                  std::invalid_argument);
   }
+}
+
+TEST(SimdKernels, TheTableHoldsEachLevelsKernels) {
+  // The public entry points go through the table: same kernels, so the same bits.
+  for (const SimdLevel level : detail::supported_simd_levels()) {
+    const detail::SimdKernels& k = detail::simd_kernels(level);
+    ASSERT_NE(k.adam, nullptr) << detail::simd_level_name(level);
+    ASSERT_NE(k.gemm, nullptr) << detail::simd_level_name(level);
+  }
+  EXPECT_EQ(detail::simd_kernels(SimdLevel::kScalar).gemm,
+            detail::simd_kernels(detail::supported_simd_levels().front()).gemm);
+  if (detail::supported_simd_levels().size() > 1) {
+    EXPECT_NE(detail::simd_kernels(SimdLevel::kScalar).gemm,
+              detail::simd_kernels(detail::best_simd_level()).gemm);
+  }
+  EXPECT_THROW(detail::simd_kernels(static_cast<SimdLevel>(99)), std::invalid_argument);
+}
+
+TEST(SimdKernels, UavnavSimdNamesTheLevel) {
+  EXPECT_EQ(detail::simd_level_from(nullptr), detail::best_simd_level());
+  EXPECT_EQ(detail::simd_level_from(""), detail::best_simd_level());
+  for (const SimdLevel level : detail::supported_simd_levels()) {
+    EXPECT_EQ(detail::simd_level_from(detail::simd_level_name(level)), level);
+  }
+  try {
+    detail::simd_level_from("avx9000");
+    FAIL() << "an unknown level must be refused";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("UAVNAV_SIMD = 'avx9000'"), std::string::npos) << what;
+    EXPECT_NE(what.find("allowed: scalar, sse2, avx, avx512f"), std::string::npos) << what;
+  }
+  if (detail::best_simd_level() != SimdLevel::kAvx512) {
+    EXPECT_THROW(detail::simd_level_from("avx512f"), ConfigError);
+  }
+}
+
+// The whole program under UAVNAV_SIMD=scalar trains the model the widest level trains, byte
+// for byte; an unknown level is a usage error (exit 2) that names the variable.
+TEST(SimdKernels, UavnavSimdScalarTrainsTheSameModel) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / "uavnav_simd_override";
+  fs::remove_all(root);
+  const std::string args =
+      " --algo uavnav --points 6 --episodes 4 --seed 5 --quiet --set scenario.horizon_slots=20 "
+      "--set agent_uavnav.learn_start_steps=16 --set agent_uavnav.replay_capacity=200 "
+      "--set agent_uavnav.hidden_units=24 --out ";
+  const auto train = [&](const char* level, const std::string& dir) {
+    if (level == nullptr) {
+      unsetenv("UAVNAV_SIMD");
+    } else {
+      setenv("UAVNAV_SIMD", level, 1);
+    }
+    const auto run = cli_test::run_uavnav("train" + args + (root / dir).string());
+    unsetenv("UAVNAV_SIMD");
+    return run;
+  };
+  const auto widest = train(nullptr, "widest");
+  ASSERT_EQ(widest.status, 0) << widest.output;
+  const auto scalar = train("scalar", "scalar");
+  ASSERT_EQ(scalar.status, 0) << scalar.output;
+  EXPECT_EQ(read_file((root / "widest" / "model.uavnav").string()),
+            read_file((root / "scalar" / "model.uavnav").string()));
+  const auto bad = train("avx9000", "bad");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("UAVNAV_SIMD = 'avx9000'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(root / "bad" / "model.uavnav"));
+  fs::remove_all(root);
 }
 
 }  // namespace

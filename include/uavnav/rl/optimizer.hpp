@@ -43,7 +43,7 @@ class Optimizer {
   OptimizerKind kind_;
   double lr_;
   double momentum_;
-  detail::SimdLevel simd_level_;  // widest Adam kernel this CPU runs (same bits at any width)
+  const detail::SimdKernels* kernels_;  // the selected level's (the same bits at any width)
   OptimizerState state_;
 };
 

@@ -7,6 +7,11 @@
 // -ffp-contract=off), so all of them give the same bits: a model trained on a CPU with
 // AVX-512 is byte-identical to one trained on an SSE2-only CPU. Vector width only changes
 // how many independent elements are computed at once. Used by Optimizer and network.cpp.
+//
+// Each kernel is one template over an instruction-set traits struct (src/rl/simd/kernels.hpp),
+// compiled once per instruction set; dispatch is a table of function pointers, looked up once.
+// The environment variable UAVNAV_SIMD (scalar, sse2, avx, avx512f) narrows the level the
+// library picks, for debugging and for checking the bits on one machine.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +23,12 @@ enum class SimdLevel { kScalar, kSse2, kAvx, kAvx512 };
 
 // The widest level this CPU and build can run; computed once.
 SimdLevel best_simd_level();
+// The level the library runs: UAVNAV_SIMD when it is set, else best_simd_level(); read once.
+// An unknown name, or a level this CPU cannot run, throws ConfigError naming UAVNAV_SIMD.
+SimdLevel selected_simd_level();
+// The parse behind selected_simd_level, for its tests: `value` is UAVNAV_SIMD's text (null:
+// unset).
+SimdLevel simd_level_from(const char* value);
 // Levels this CPU and build can run, narrowest first (always starts with kScalar).
 std::span<const SimdLevel> supported_simd_levels();
 const char* simd_level_name(SimdLevel level);
@@ -55,5 +66,16 @@ struct GemmArgs {
   std::ptrdiff_t m, n, k;
 };
 void gemm(SimdLevel level, const GemmArgs& args);
+
+// One instruction set's kernels, with the contracts above.
+struct SimdKernels {
+  void (*adam)(const AdamCoefficients& c, float* params, float* m, float* v, const float* grad,
+               std::ptrdiff_t n);
+  void (*gemm)(const GemmArgs& args);
+};
+// `level` must be one of supported_simd_levels() (else std::invalid_argument).
+const SimdKernels& simd_kernels(SimdLevel level);
+// simd_kernels(selected_simd_level()), resolved once.
+const SimdKernels& selected_simd_kernels();
 
 }  // namespace uavnav::rl::detail
