@@ -8,7 +8,7 @@
 
 #include "commands.hpp"
 #include "config_options.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 
 namespace uavnav::cli {
 namespace {

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <system_error>
 
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 
 namespace uavnav::cli {
 

@@ -21,7 +21,7 @@
 
 #include "uavnav/channel/units.hpp"
 #include "uavnav/core/config.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/metrics.hpp"

@@ -14,10 +14,10 @@
 #include "uavnav/channel/air_to_ground.hpp"
 #include "uavnav/channel/backhaul.hpp"
 #include "uavnav/channel/units.hpp"
-#include "uavnav/core/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/energy/propulsion.hpp"
+#include "uavnav/env/config_rules.hpp"
 
 namespace uavnav::env {
 

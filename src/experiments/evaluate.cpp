@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/uav_env.hpp"

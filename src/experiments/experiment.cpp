@@ -10,7 +10,7 @@
 #include <set>
 
 #include "uavnav/core/atomic_file.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"

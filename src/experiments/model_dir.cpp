@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/env/uav_env.hpp"

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "uavnav/core/atomic_file.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
@@ -129,7 +129,7 @@ TrainResult train(const TrainOptions& o) {
       o.checkpoint_every > 0 ? o.checkpoint_every : std::max(25, (episodes + 3) / 4);
   agent_section.train_episodes = episodes;
   validate_config(config);
-  rl::validate_agent_config(agent_section);
+  rl::validate_agent_config(agent_section, algo);
 
   const fs::path dir(o.out_dir);
   const DirectoryLock lock(o.out_dir);  // one writer per model directory

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "uavnav/core/config_schema.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/rl/config_rules.hpp"
 
 namespace uavnav::rl {
 
@@ -46,50 +48,13 @@ ReplayKind parse_replay(const std::string& name) {
                     "': allowed values are 'uniform' and 'prioritized'");
 }
 
-namespace {
-[[noreturn]] void bad(const std::string& key, const std::string& value,
-                      const std::string& allowed) {
-  throw ConfigError("agent." + key + " = " + value + ": must be " + allowed);
-}
-}  // namespace
-
-void validate_agent_config(const AgentConfig& c) {
-  if (c.hidden_layers < 1 || c.hidden_layers > 16)
-    bad("hidden_layers", std::to_string(c.hidden_layers), "in [1, 16]");
-  if (c.hidden_units < 1 || c.hidden_units > 4096)
-    bad("hidden_units", std::to_string(c.hidden_units), "in [1, 4096]");
-  if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) bad("gamma", std::to_string(c.gamma), "in [0, 1]");
-  (void)parse_optimizer(c.optimizer);
-  (void)parse_loss(c.loss);
-  if (!(c.learning_rate > 0.0 && std::isfinite(c.learning_rate)))
-    bad("learning_rate", std::to_string(c.learning_rate), "> 0");
-  if (!(c.momentum >= 0.0 && c.momentum < 1.0))
-    bad("momentum", std::to_string(c.momentum), "in [0, 1)");
-  if (c.replay_capacity < 1) bad("replay_capacity", std::to_string(c.replay_capacity), ">= 1");
-  if (c.batch_size < 1) bad("batch_size", std::to_string(c.batch_size), ">= 1");
-  if (c.target_sync_steps < 1)
-    bad("target_sync_steps", std::to_string(c.target_sync_steps), ">= 1");
-  if (!(c.epsilon_start >= 0.0 && c.epsilon_start <= 1.0))
-    bad("epsilon_start", std::to_string(c.epsilon_start), "in [0, 1]");
-  if (!(c.epsilon_end >= 0.0 && c.epsilon_end <= 1.0))
-    bad("epsilon_end", std::to_string(c.epsilon_end), "in [0, 1]");
-  if (c.epsilon_decay_episodes < 0)
-    bad("epsilon_decay_episodes", std::to_string(c.epsilon_decay_episodes), ">= 0");
-  if (c.train_episodes < 0) bad("train_episodes", std::to_string(c.train_episodes), ">= 0");
-  if (c.learn_start_steps < 0)
-    bad("learn_start_steps", std::to_string(c.learn_start_steps), ">= 0");
-  (void)parse_target(c.target);
-  (void)parse_head(c.head);
-  (void)parse_replay(c.replay);
-  if (c.n_step < 1 || c.n_step > 1000) bad("n_step", std::to_string(c.n_step), "in [1, 1000]");
-  if (c.update_period < 1 || c.update_period > 1000)
-    bad("update_period", std::to_string(c.update_period), "in [1, 1000]");
-  if (!(c.priority_alpha >= 0.0 && c.priority_alpha <= 1.0))
-    bad("priority_alpha", std::to_string(c.priority_alpha), "in [0, 1]");
-  if (!(c.priority_beta_start >= 0.0 && c.priority_beta_start <= 1.0))
-    bad("priority_beta_start", std::to_string(c.priority_beta_start), "in [0, 1]");
-  if (!(c.priority_epsilon > 0.0 && std::isfinite(c.priority_epsilon)))
-    bad("priority_epsilon", std::to_string(c.priority_epsilon), "> 0");
+void validate_agent_config(const AgentConfig& c, Algo algo) {
+  // The section's own rows and check, so the limits are those of a config file.
+  static const ConfigSchema kAgent({agent_config_section()});
+  static const ConfigSchema kUavnav({uavnav_agent_config_section()});
+  Config config;
+  (algo == Algo::kUavnav ? config.agent_uavnav : config.agent) = c;
+  (algo == Algo::kUavnav ? kUavnav : kAgent).validate(config);
 }
 
 std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size, int num_actions) {
@@ -113,6 +78,13 @@ std::uint64_t estimate_agent_bytes(Algo algo, const AgentConfig& c, int obs_size
   return network + replay;
 }
 
+namespace {
+[[noreturn]] void bad(Algo algo, const std::string& key, const std::string& value,
+                      const std::string& allowed) {
+  throw ConfigError(agent_section(algo) + "." + key + " = " + value + ": must be " + allowed);
+}
+}  // namespace
+
 void check_agent_memory(Algo algo, const AgentConfig& c, int obs_size, int num_actions) {
   const std::uint64_t bytes = estimate_agent_bytes(algo, c, obs_size, num_actions);
   if (bytes <= kMaxAgentBytes) return;
@@ -122,14 +94,14 @@ void check_agent_memory(Algo algo, const AgentConfig& c, int obs_size, int num_a
       estimate_agent_bytes(algo, no_replay, obs_size, num_actions) * 2 < bytes;
   const std::string mib = std::to_string(bytes >> 20) + " MiB";
   if (replay_dominates) {
-    bad("replay_capacity", std::to_string(c.replay_capacity),
+    bad(algo, "replay_capacity", std::to_string(c.replay_capacity),
         "smaller: the agent would need about " + mib + " (" + std::to_string(obs_size) +
             " inputs per observation), more than the " + std::to_string(kMaxAgentBytes >> 30) +
             " GiB limit");
   }
-  bad("hidden_units",
-      std::to_string(c.hidden_units) +
-          " with agent.hidden_layers = " + std::to_string(c.hidden_layers),
+  bad(algo, "hidden_units",
+      std::to_string(c.hidden_units) + " with " + agent_section(algo) +
+          ".hidden_layers = " + std::to_string(c.hidden_layers),
       "smaller: the network would need about " + mib + ", more than the " +
           std::to_string(kMaxAgentBytes >> 30) + " GiB limit");
 }
@@ -199,7 +171,7 @@ float loss_and_slope(Loss loss, float d, float* slope) {
 DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_actions,
                    std::uint64_t seed, std::vector<int> action_factors, int action_prior_offset)
     : algo_(algo),
-      config_((validate_agent_config(config),
+      config_((validate_agent_config(config, algo),
                check_agent_memory(algo, config, obs_size, num_actions), config)),
       obs_size_(obs_size),
       num_actions_(num_actions),

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "uavnav/core/config.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 
 namespace uavnav {
 namespace {

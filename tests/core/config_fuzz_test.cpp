@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "uavnav/core/config.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 

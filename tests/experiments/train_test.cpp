@@ -12,7 +12,7 @@
 #include <string>
 
 #include "uavnav/core/atomic_file.hpp"
-#include "uavnav/core/config_io.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/simulate.hpp"

@@ -1,7 +1,8 @@
 // The one typed configuration of a uavnav run: every parameter of the paper's Table I and of
 // docs/model.md (Modelling decisions), with the paper's values as defaults and units in the names.
-// Serialisation (TOML, JSON), overrides (--set key=value) and validation live in config_io.cpp;
-// the schema there is the single list of keys, types, ranges and documentation.
+// Each layer lists its sections' keys (type, range, description) and cross-key rules in its
+// config_rules.cpp (core/config_schema.hpp); experiments/config_io.hpp reads, writes and
+// validates through them.
 #pragma once
 
 #include <cstdint>
@@ -133,9 +134,6 @@ struct OracleConfig {
 
 // Limits that several layers check: defined once here.
 inline constexpr int kMaxJointActions = 4096;  // (max_degree + 1)^num_uavs: Q-network outputs
-
-// mdp.observation, parsed once (parse_observation in config_io.hpp).
-enum class ObservationKind { kRich, kPaper };
 
 struct Config {
   ScenarioConfig scenario;

@@ -38,8 +38,9 @@ TargetKind parse_target(const std::string& name);  // "max" | "double"; ConfigEr
 enum class ReplayKind { kUniform, kPrioritized };
 ReplayKind parse_replay(const std::string& name);  // "uniform" | "prioritized"; ConfigError
 
-// Checks the agent section (ranges the agent relies on); throws ConfigError naming the key.
-void validate_agent_config(const AgentConfig& config);
+// Checks an agent section against its rows and rules in rl/config_rules.cpp (the limits of a
+// config file): [agent_uavnav]'s for kUavnav, else [agent]'s; throws ConfigError naming the key.
+void validate_agent_config(const AgentConfig& config, Algo algo = Algo::kDqnReplay);
 
 // Network shape {obs, hidden_units x hidden_layers, outputs} (outputs: QHead::output_size()).
 std::vector<int> network_shape(const AgentConfig& config, int obs_size, int outputs);

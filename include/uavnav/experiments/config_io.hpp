@@ -1,6 +1,6 @@
-// TOML/JSON serialisation, overrides and validation of Config. The schema in config_io.cpp is
-// the single list of keys: name ("section.key"), type, allowed range and a one-line
-// description; everything here derives from it. docs/config.md describes the rules.
+// The configuration every command reads: the sections of all layers, assembled into one
+// schema (core/config_schema.hpp). TOML/JSON serialisation, --set overrides and validation;
+// docs/config.md describes the rules, docs/architecture.md where a new key goes.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,18 +9,14 @@
 #include <vector>
 
 #include "uavnav/core/config.hpp"
+#include "uavnav/core/config_schema.hpp"
 
 namespace uavnav {
 
-// One row of the schema, for documentation and `uavnav config --describe`.
-struct ConfigKeyInfo {
-  std::string key;            // "section.name"
-  std::string type;           // "float", "int", "string"
-  std::string allowed;        // human-readable range or choices
-  std::string description;    // with unit
-  std::string default_value;  // the built-in default, as it is written in TOML
-};
+// Every layer's sections, in the order files list them.
+const ConfigSchema& uavnav_config_schema();
 
+// One row per key, for documentation and `uavnav config --describe`.
 const std::vector<ConfigKeyInfo>& config_schema();
 
 // The complete configuration as TOML (every key, with comments); round-trips exactly.
@@ -49,15 +45,6 @@ nlohmann::json config_to_json(const Config& config);
 // Reads config_to_json's layout over the defaults (missing keys keep their default), with the
 // same key, type and range rules as TOML, then validates. Throws ConfigError.
 Config config_from_json(const nlohmann::json& json);
-
-// Refuses TOML text whose nesting would make a recursive parser overflow the stack, before it
-// is parsed: more than `max_depth` levels of arrays and inline tables, or a dotted key or
-// table header with more than `max_depth` parts. Throws ConfigError naming `source` and the
-// line. Every TOML input (config files, --set, experiment files) passes through it.
-void check_toml_nesting(std::string_view text, std::string_view source, int max_depth = 32);
-
-// mdp.observation as an enum; ConfigError naming the allowed values.
-ObservationKind parse_observation(const std::string& name);
 
 // Field-by-field equality over the schema (doubles compared exactly).
 bool operator==(const Config& a, const Config& b);
