@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "uavnav/core/stats.hpp"
+#include "uavnav/experiments/aggregate.hpp"
 #include "uavnav/experiments/experiment.hpp"
 #include "uavnav/experiments/job_runner.hpp"
 
@@ -42,19 +42,6 @@ struct ReproduceOptions {
 // One job: trains (learning algorithms) and tests a policy; returns its raw result JSON
 // (metrics averaged over the test episodes, training curve, optional trajectory).
 nlohmann::json run_reproduction_job(const JobSpec& job);
-
-// One row of a table/figure CSV.
-struct SeriesPoint {
-  double axis_value = 0.0;
-  std::string algorithm;
-  std::string metric;
-  MeanCi value;
-};
-
-// Mean and CI over seeds of each metric, algorithm and axis value of one experiment.
-// `jobs` is experiment_jobs(spec, ...) and results_by_key holds their results.
-std::vector<SeriesPoint> aggregate(const ExperimentSpec& spec, const std::vector<JobSpec>& jobs,
-                                   const std::map<std::string, nlohmann::json>& results_by_key);
 
 // The exit status of a run whose data outputs are complete but whose figures are not (the
 // plotting script failed, e.g. on a full disk); its final line names the missing figures.
