@@ -32,8 +32,7 @@ int paper_obs() {
 int agent_obs() {
   const uavnav::Config c;
   const uavnav::env::UavGame game(c, 1);
-  return uavnav::experiments::agent_observation_size(
-      game, uavnav::experiments::agent_view(c.agent).features);
+  return uavnav::env::agent_observation_size(game, uavnav::env::agent_view(c.agent).features);
 }
 int obs_size(int which) { return which == 0 ? paper_obs() : which == 1 ? 16 : agent_obs(); }
 
@@ -136,8 +135,7 @@ BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 4);
 void BM_UavnavTrainingEpisode(benchmark::State& st) {
   uavnav::Config c;
   const uavnav::env::UavGame game(c, 1);
-  const uavnav::experiments::AgentGame agent_game(game,
-                                                  uavnav::experiments::agent_view(c.agent_uavnav));
+  const uavnav::env::AgentGame agent_game(game, uavnav::env::agent_view(c.agent_uavnav));
   DqnAgent agent(Algo::kUavnav, c.agent_uavnav, agent_game.observation_size(),
                  agent_game.num_distinct_actions(), 1, agent_game.action_factors());
   uavnav::rl::Trainer trainer(agent_game, agent, 1);

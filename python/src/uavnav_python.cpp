@@ -21,12 +21,12 @@
 
 #include "uavnav/channel/units.hpp"
 #include "uavnav/core/config.hpp"
-#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/metrics.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/experiments/train.hpp"
 
@@ -91,7 +91,7 @@ struct Slot {
 void write_observation(const env::UavState& state, ObsMode mode, float* out, int size) {
   const std::span<float> view(out, static_cast<std::size_t>(size));
   if (mode == ObsMode::kAgent) {
-    experiments::agent_observation(state, experiments::AgentView{}, view);
+    env::agent_observation(state, env::AgentView{}, view);
   } else {
     state.observation(view);
   }
@@ -121,7 +121,7 @@ class Scenario {
         seed_(seed),
         mode_(parse_obs_mode(obs_mode)) {
     obs_size_ = mode_ == ObsMode::kAgent
-                    ? experiments::agent_observation_size(*game_, experiments::Features::kMoves)
+                    ? env::agent_observation_size(*game_, env::Features::kMoves)
                     : game_->observation_size();
   }
   const env::UavGame& game() const { return *game_; }

@@ -69,8 +69,7 @@ void GreedyPolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int GreedyPolicy::select_action(const State& state) {
-  const auto* uav = dynamic_cast<const UavState*>(&state);
-  if (uav == nullptr) throw std::invalid_argument("greedy policy needs a UavState");
+  const UavState* uav = &UavState::of(state, "greedy policy");
   if (!scratch_ || &scratch_->game() != &uav->game()) {
     scratch_ = std::make_unique<UavState>(uav->game());
   }
@@ -119,18 +118,6 @@ int GreedyPolicy::select_action(const State& state) {
 
 // ---- random-safe --------------------------------------------------------------------------
 
-namespace {
-
-const UavState& as_uav_state(const State& state, const char* policy) {
-  const auto* uav = dynamic_cast<const UavState*>(&state);
-  if (uav == nullptr) {
-    throw std::invalid_argument(std::string(policy) + " policy needs a UavState");
-  }
-  return *uav;
-}
-
-}  // namespace
-
 RandomSafePolicy::RandomSafePolicy(const UavGame& game) : game_(game) {}
 
 void RandomSafePolicy::begin_episode(std::uint64_t episode_seed) {
@@ -138,7 +125,7 @@ void RandomSafePolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int RandomSafePolicy::select_action(const State& state) {
-  const UavState& uav = as_uav_state(state, "random-safe");
+  const UavState& uav = UavState::of(state, "random-safe policy");
   if (&uav.game() != &game_) throw std::invalid_argument("random-safe: state of another game");
   valid_actions(state, mask_, candidates_);
   targets_.clear();
@@ -330,7 +317,7 @@ int PatrolPolicy::next_point(int uav, int current_point) {
 }
 
 int PatrolPolicy::select_action(const State& state) {
-  const UavState& uav = as_uav_state(state, "patrol");
+  const UavState& uav = UavState::of(state, "patrol policy");
   if (&uav.game() != &game_) throw std::invalid_argument("patrol: state of another game");
   if (!planned_ || state.time_slot() == 0) plan(uav);
   const scenario::TrajectoryGraph& graph = game_.graph();

@@ -262,8 +262,7 @@ void OraclePolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int OraclePolicy::select_action(const State& state) {
-  const auto* uav = dynamic_cast<const UavState*>(&state);
-  if (uav == nullptr) throw std::invalid_argument("oracle needs a UavState");
+  const UavState* uav = &UavState::of(state, "oracle");
   const int t = uav->time_slot();
   if (plan_start_ < 0 || t < plan_start_ ||
       t - plan_start_ >= static_cast<int>(solution_.actions.size())) {

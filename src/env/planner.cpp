@@ -215,8 +215,7 @@ double RolloutPlanner::search_mcts(const UavState& state) {
 }
 
 int RolloutPlanner::select_action(const State& state) {
-  const auto* uav = dynamic_cast<const UavState*>(&state);
-  if (uav == nullptr) throw std::invalid_argument("planner needs a UavState");
+  const UavState* uav = &UavState::of(state, "planner");
   if (state.is_terminal()) throw std::invalid_argument("planner: the state is terminal");
   if (!sim_ || &sim_->game() != &uav->game()) {
     sim_ = std::make_unique<UavState>(uav->game());

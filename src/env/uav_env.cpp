@@ -459,6 +459,12 @@ int UavState::uncovered_points() const {
   return n;
 }
 
+const UavState& UavState::of(const State& state, const char* who) {
+  const auto* uav = dynamic_cast<const UavState*>(&state.simulator_state());
+  if (uav == nullptr) throw std::invalid_argument(std::string(who) + " needs a UavState");
+  return *uav;
+}
+
 void UavState::legal_actions_mask(std::span<std::uint8_t> mask) const {
   const UavGame& g = *game_;
   if (static_cast<int>(mask.size()) != g.num_actions_)

@@ -5,11 +5,11 @@
 #include <memory>
 #include <string>
 
-#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/hash.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/train.hpp"
 #include "uavnav/rl/model_file.hpp"
 
@@ -45,7 +45,7 @@ std::uint64_t graph_fingerprint(const scenario::TrajectoryGraph& g) {
 nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
                             std::uint64_t graph_seed) {
   const Config& c = game.config();
-  const AgentView view = agent_view(agent);
+  const env::AgentView view = env::agent_view(agent);
   return {{"env", "uav"},
           {"observation", c.mdp.observation},
           {"env_observation_size", game.observation_size()},
@@ -56,16 +56,16 @@ nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
                : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
           {"features", agent.features},
           {"feature_fields",
-           view.features == Features::kEnv
+           view.features == env::Features::kEnv
                ? "none"
                : std::string("then per UAV u, per move k: exists, data waiting at the target, "
                              "target AoI, target unvisited, target is b, link length / (v_max "
                              "slot)") +
-                     (view.features == Features::kLookahead
+                     (view.features == env::Features::kLookahead
                           ? "; then per joint action a: its one-step reward (shaped as "
                             "reward_shaping) when a is in the action set, else 0, added to Q(a)"
                           : "")},
-          {"agent_observation_size", agent_observation_size(game, view.features)},
+          {"agent_observation_size", env::agent_observation_size(game, view.features)},
           {"action_set", agent.action_set},
           {"reward_shaping", agent.reward_shaping},
           {"head", agent.head},
@@ -81,7 +81,7 @@ nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
           {"graph_fingerprint", hex16(graph_fingerprint(game.graph()))}};
 }
 
-AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
+env::AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
   const auto& layout = meta.layout;
   auto field = [&](const char* key) {
     if (!layout.is_object() || !layout.contains(key) || !layout[key].is_string()) {
@@ -94,7 +94,7 @@ AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
   agent.reward_shaping = field("reward_shaping");
   agent.features = field("features");
   try {
-    return agent_view(agent);
+    return env::agent_view(agent);
   } catch (const ConfigError& e) {
     throw InputError("model '" + source + "': " + e.what());
   }
@@ -118,8 +118,8 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
                        "; this scenario has " + describe(want) + " (field '" + key + "')");
     }
   }
-  const AgentView view = model_view(meta, source);
-  if (meta.layer_sizes.front() != agent_observation_size(game, view.features) ||
+  const env::AgentView view = model_view(meta, source);
+  if (meta.layer_sizes.front() != env::agent_observation_size(game, view.features) ||
       meta.layer_sizes.back() != model_head(meta, game, source).output_size()) {
     throw InputError("model '" + source + "': network shape does not fit this scenario");
   }
@@ -138,7 +138,7 @@ rl::QHead model_head(const rl::ModelMeta& meta, const env::UavGame& game,
           ? meta.layout["head"].get<std::string>()
           : std::string("joint");
   try {
-    const int prior = lookahead_offset(game, model_view(meta, source).features);
+    const int prior = env::lookahead_offset(game, model_view(meta, source).features);
     return rl::QHead(rl::parse_head(name), game.action_factors(), prior);
   } catch (const ConfigError& e) {
     throw InputError("model '" + source + "': " + e.what());

@@ -57,7 +57,7 @@ constexpr int kCurveEpisodes = 5;
 constexpr int kCurvePoints = 10;
 
 // Mean eq. (19) return of the network acting greedily on the first test episodes.
-double curve_return(const env::UavGame& game, const rl::Mlp& net, const AgentView& view,
+double curve_return(const env::UavGame& game, const rl::Mlp& net, const env::AgentView& view,
                     const rl::QHead& head, const std::string& name, std::uint64_t seed) {
   ModelPolicy policy(net, view, name, head);
   double sum = 0.0;
@@ -72,7 +72,7 @@ std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec
                                          nlohmann::json* curve) {
   AgentTraining training(game, job.algorithm, job.train_episodes, job.seed);
   rl::DqnAgent& agent = training.agent();
-  const AgentView& view = training.view();
+  const env::AgentView& view = training.view();
   const int every = std::max(1, job.train_episodes / kCurvePoints);
   *curve = nlohmann::json::array();
   curve->push_back({{"episode", 0},

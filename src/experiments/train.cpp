@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "uavnav/core/atomic_file.hpp"
-#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/trainer.hpp"
 
@@ -102,7 +102,7 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
         c.train_episodes = episodes;
         return c;
       }()),
-      view_(agent_view(config_)),
+      view_(env::agent_view(config_)),
       agent_game_(game, view_),
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
              game.num_distinct_actions(), seed, agent_game_.action_factors(),
@@ -110,7 +110,7 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
       trainer_(agent_game_, agent_, seed) {}
 
 const env::UavState& AgentTraining::state() const {
-  return dynamic_cast<const AgentState&>(trainer_.state()).base();
+  return env::UavState::of(trainer_.state(), "AgentTraining");
 }
 
 TrainResult train(const TrainOptions& o) {

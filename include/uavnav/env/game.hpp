@@ -34,6 +34,11 @@ class State {
   virtual std::unique_ptr<State> clone() const = 0;
   // Copies `other` (a state of the same game) into this one without allocating.
   virtual void copy_from(const State& other) = 0;
+
+  // The simulator's state under a wrapper that only changes how it is seen (the agents' view,
+  // agent_view.hpp); a state that wraps none is its own. Policies that read the simulator act
+  // on this, so they act the same on a wrapped state.
+  virtual const State& simulator_state() const { return *this; }
 };
 
 class Game {

@@ -151,6 +151,10 @@ class UavState final : public State {
   explicit UavState(const UavGame& game);
   ~UavState() override;
 
+  // The UavState under `state` (state.simulator_state()); std::invalid_argument
+  // "WHO needs a UavState" for a state of another game. Policies reach the simulator here.
+  static const UavState& of(const State& state, const char* who);
+
   int num_distinct_actions() const override { return game_->num_actions_; }
   void legal_actions_mask(std::span<std::uint8_t> mask) const override;
   bool is_legal(int joint_action) const override;

@@ -48,13 +48,13 @@ class AgentTraining {
   // The environment state of the episode just played (its metrics).
   const env::UavState& state() const;
   rl::DqnAgent& agent() { return agent_; }
-  const AgentView& view() const { return view_; }
+  const env::AgentView& view() const { return view_; }
   const AgentConfig& config() const { return config_; }
 
  private:
   AgentConfig config_;
-  AgentView view_;
-  AgentGame agent_game_;
+  env::AgentView view_;
+  env::AgentGame agent_game_;
   rl::DqnAgent agent_;
   rl::Trainer trainer_;
 };
@@ -93,7 +93,7 @@ void check_model_fits(const rl::ModelMeta& meta, const env::UavGame& game,
 
 // How a model sees the environment (layout.action_set, reward_shaping, features);
 // InputError if absent or unknown.
-AgentView model_view(const rl::ModelMeta& meta, const std::string& source);
+env::AgentView model_view(const rl::ModelMeta& meta, const std::string& source);
 // The output head a model was trained with (its config's agent.head, over the game's action
 // factors); InputError when it does not fit the network.
 rl::QHead model_head(const rl::ModelMeta& meta, const env::UavGame& game,
