@@ -390,7 +390,9 @@ std::string ConfigSchema::section_list() const {
   std::string s;
   for (const ConfigSection& sec : sections_) {
     if (!s.empty()) s += ", ";
-    s += "[" + std::string(sec.name) + "]";
+    s += '[';  // appended piece by piece: GCC 12 warns (-Wrestrict) on "[" + std::string
+    s += sec.name;
+    s += ']';
   }
   return s;
 }

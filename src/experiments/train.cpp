@@ -11,6 +11,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
@@ -107,7 +108,8 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
              game.num_distinct_actions(), seed, agent_game_.action_factors(),
              agent_game_.action_prior_offset()),
-      trainer_(agent_game_, agent_, seed) {}
+      teacher_(config_.demo_episodes > 0 ? env::make_planner(game) : nullptr),
+      trainer_(agent_game_, agent_, seed, teacher_.get()) {}
 
 const env::UavState& AgentTraining::state() const {
   return env::UavState::of(trainer_.state(), "AgentTraining");

@@ -3,6 +3,7 @@
 // experiments/config_io.cpp.
 #include "uavnav/rl/config_rules.hpp"
 
+#include <cstdint>
 #include <string>
 
 namespace uavnav::rl {
@@ -71,12 +72,20 @@ namespace {
       {UAVNAV_CONFIG_KEY(section, priority_beta_start), ConfigRange::closed(0, 1),                \
        "prioritized: importance-weight exponent at the first episode, annealed linearly to 1 "    \
        "at the last"},                                                                            \
+      {UAVNAV_CONFIG_KEY(section, priority_epsilon), ConfigRange::open_closed(0, 1e6),            \
+       "prioritized: p_i = |TD error_i| + this, so every transition can be drawn"},               \
+      {UAVNAV_CONFIG_KEY(section, demo_episodes), ConfigRange::closed(0, 1e6),                    \
+       "training episodes at the start played by the planner ([planner]) as demonstrations, "     \
+       "kept in the replay memory (DQfD, Hester et al. 2018); 0 = none"},                         \
+      {UAVNAV_CONFIG_KEY(section, demo_margin), ConfigRange::closed(0, 1e6),                      \
+       "demonstrations: margin l of the loss max_a [Q(s,a) + l [a != a_E]] - Q(s,a_E), in "       \
+       "reward units"},                                                                           \
   {                                                                                               \
-    UAVNAV_CONFIG_KEY(section, priority_epsilon), ConfigRange::open_closed(0, 1e6),               \
-        "prioritized: p_i = |TD error_i| + this, so no transition is never drawn"                 \
+    UAVNAV_CONFIG_KEY(section, demo_loss_weight), ConfigRange::closed(0, 1e6),                    \
+        "demonstrations: weight lambda_E of that margin loss (0 = the TD loss only)"              \
   }
 
-void check_agent(const std::string& section, const AgentConfig& a) {
+void check_agent(const std::string& section, const AgentConfig& a, const Config& c) {
   if (a.batch_size > a.replay_capacity) {
     config_inconsistent(section + ".batch_size = " + std::to_string(a.batch_size) + ", " + section +
                             ".replay_capacity = " + std::to_string(a.replay_capacity),
@@ -87,6 +96,17 @@ void check_agent(const std::string& section, const AgentConfig& a) {
                             section + ".epsilon_start = " + config_number_text(a.epsilon_start),
                         "exploration decays: need epsilon_end <= epsilon_start");
   }
+  // The demonstrations stay in M for the whole run, so they must leave room for the rest.
+  const std::int64_t demo_transitions =
+      static_cast<std::int64_t>(a.demo_episodes) * c.scenario.horizon_slots;
+  if (a.demo_episodes > 0 && demo_transitions >= a.replay_capacity) {
+    config_inconsistent(
+        section + ".demo_episodes = " + std::to_string(a.demo_episodes) +
+            ", scenario.horizon_slots = " + std::to_string(c.scenario.horizon_slots) + ", " +
+            section + ".replay_capacity = " + std::to_string(a.replay_capacity),
+        "the demonstrations (demo_episodes * horizon_slots = " + std::to_string(demo_transitions) +
+            " transitions) must leave room in the replay memory");
+  }
 }
 
 }  // namespace
@@ -95,14 +115,14 @@ ConfigSection agent_config_section() {
   return {"agent",
           "DQN network and training of the paper's agents, dqn-replay and dqn (Sec. VI)",
           {UAVNAV_AGENT_ENTRIES(agent)},
-          [](const Config& c) { check_agent("agent", c.agent); }};
+          [](const Config& c) { check_agent("agent", c.agent, c); }};
 }
 
 ConfigSection uavnav_agent_config_section() {
   return {"agent_uavnav",
           "the uavnav agent: DQN with the components chosen on tuning seeds",
           {UAVNAV_AGENT_ENTRIES(agent_uavnav)},
-          [](const Config& c) { check_agent("agent_uavnav", c.agent_uavnav); }};
+          [](const Config& c) { check_agent("agent_uavnav", c.agent_uavnav, c); }};
 }
 
 #undef UAVNAV_AGENT_ENTRIES

@@ -48,12 +48,29 @@ ReplayKind parse_replay(const std::string& name) {
                     "': allowed values are 'uniform' and 'prioritized'");
 }
 
+float large_margin_loss(std::span<const float> q, int expert, float margin, int* best) {
+  int arg = expert;
+  float top = q[expert];
+  for (int a = 0; a < static_cast<int>(q.size()); ++a) {
+    const float v = a == expert ? q[a] : q[a] + margin;
+    if (v > top) {
+      top = v;
+      arg = a;
+    }
+  }
+  if (best != nullptr) *best = arg;
+  return top - q[expert];
+}
+
 void validate_agent_config(const AgentConfig& c, Algo algo) {
   // The section's own rows and check, so the limits are those of a config file.
   static const ConfigSchema kAgent({agent_config_section()});
   static const ConfigSchema kUavnav({uavnav_agent_config_section()});
   Config config;
   (algo == Algo::kUavnav ? config.agent_uavnav : config.agent) = c;
+  // The demonstrations' room in M depends on the scenario's horizon, which the whole config
+  // checks (validate_config); here only the agent's own limits.
+  config.scenario.horizon_slots = 1;
   (algo == Algo::kUavnav ? kUavnav : kAgent).validate(config);
 }
 
@@ -198,12 +215,18 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       scratch_(num_actions),
       qc_(head_.components()),
       dqc_(head_.components()),
+      margin_grad_(head_.output_size()),
       pending_obs_(Eigen::MatrixXf::Zero(obs_size, config.n_step)),
       pending_actions_(config.n_step, 0),
       pending_rewards_(config.n_step, 0.0),
       best_next_(batch_size_, -1) {
   if (head_.num_actions() != num_actions) {
     throw std::invalid_argument("DqnAgent: action factors do not multiply to num_actions");
+  }
+  if (algo == Algo::kDqn && config.demo_episodes > 0) {
+    throw ConfigError(agent_section(algo) +
+                      ".demo_episodes = " + std::to_string(config.demo_episodes) +
+                      ": dqn has no replay memory to keep demonstrations in; allowed: 0");
   }
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
   if (action_prior_offset >= 0) {
@@ -364,10 +387,42 @@ double DqnAgent::general_loss(const Batch& batch) {
       abs_sum += std::fabs(d);
     }
     td_abs_[j] = abs_sum / static_cast<float>(c);
-    head.component_backward(batch.actions[j], dqc_.data(), online_ws_.output_grad().col(j).data());
+    float* dout = online_ws_.output_grad().col(j).data();
+    head.component_backward(batch.actions[j], dqc_.data(), dout);
+    if (memory_.is_kept(batch.slots[j]) && config_.demo_loss_weight > 0.0) {
+      total += static_cast<double>(c) * margin_loss(batch, j, dout);
+    }
   }
   return total / (static_cast<double>(n) * c);
 }
+
+double DqnAgent::margin_loss(const Batch& batch, int j, float* dout) {
+  // lambda_E J of a demonstration (large_margin_loss over the joint Q through the head), and
+  // its gradient lambda_E (dQ(s, best) - dQ(s, a_E)) / n added to dL/d outputs.
+  const int n = batch.size;
+  const QHead& head = head_;
+  const float* out = online_ws_.output().col(j).data();
+  const float* in = online_ws_.input().col(j).data();
+  head.joint_values(out, in, scratch_.data());
+  const int expert = batch.actions[j];
+  int best = expert;
+  const float lambda = static_cast<float>(config_.demo_loss_weight);
+  const float loss =
+      large_margin_loss(scratch_, expert, static_cast<float>(config_.demo_margin), &best);
+  if (best == expert) return 0.0;
+  // The joint Q is the mean of the head's c components, so each gets 1/c of the slope.
+  const int c = head.components();
+  const float g = lambda / static_cast<float>(n * c);
+  const int m = head.output_size();
+  for (const auto& [action, sign] : {std::pair<int, float>{best, 1.0f}, {expert, -1.0f}}) {
+    std::fill(dqc_.begin(), dqc_.end(), sign * g);
+    head.component_backward(action, dqc_.data(), margin_grad_.data());
+    for (int i = 0; i < m; ++i) dout[i] += margin_grad_[i];
+  }
+  return static_cast<double>(lambda) * loss;
+}
+
+void DqnAgent::end_demonstrations() { memory_.keep_first(memory_.size()); }
 
 double DqnAgent::update(const Batch& batch) {
   const int n = batch.size;
@@ -379,7 +434,8 @@ double DqnAgent::update(const Batch& batch) {
   }
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
   double l = 0.0;
-  if (head_.kind() == HeadKind::kJoint && head_.prior_offset() < 0) {
+  const bool demonstrations = memory_.kept() > 0 && config_.demo_loss_weight > 0.0;
+  if (head_.kind() == HeadKind::kJoint && head_.prior_offset() < 0 && !demonstrations) {
     // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
     const std::span<const int> actions(batch.actions.data(), n);
     forward_selected(online_, online_ws_, n, actions);

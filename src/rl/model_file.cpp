@@ -118,6 +118,7 @@ void save_checkpoint(const std::string& path, const DqnAgent& agent, const Model
                  {"size", mem.size()},
                  {"next", mem.next_index()},
                  {"stored", "filled"}};
+  if (mem.kept() > 0) h["replay"]["kept"] = mem.kept();  // the demonstrations
   h["extra"] = extra;
   const std::int64_t filled = mem.size();
   const std::int64_t obs = mem.obs_size();
@@ -165,7 +166,10 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   const auto n = agent.online().num_params();
   const int size = rep.value("size", -1);
   const int next = rep.value("next", -1);
-  if (size < 0 || size > mem.capacity() || next < 0 || next >= mem.capacity()) {
+  const int kept = rep.value("kept", 0);  // the demonstrations; absent before they existed
+  if (size < 0 || size > mem.capacity() || next < 0 || next >= mem.capacity() || kept < 0 ||
+      kept > size || kept >= mem.capacity() ||
+      (kept > 0 && size == mem.capacity() && next < kept)) {
     r.fail("bad replay position");
   }
   // Version 0.2 stores the filled slots only; older checkpoints the whole capacity.
@@ -226,7 +230,7 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   copy_into(rs_values, mem.next_values());
   std::copy(rs_done.begin(), rs_done.end(), mem.done().begin());
   std::copy(rs_masks.begin(), rs_masks.end(), mem.next_masks().begin());
-  mem.set_position(size, next);
+  mem.set_position(size, next, kept);
   if (mem.prioritized()) {
     mem.restore_priorities(
         std::span<const float>(rs_priorities).first(static_cast<std::size_t>(size)),

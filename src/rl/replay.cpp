@@ -41,7 +41,7 @@ int ReplayMemory::push(std::span<const float> obs, int action, float reward,
   done_[i] = done ? 1 : 0;
   std::copy(next_mask.begin(), next_mask.end(),
             next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_);
-  next_ = (next_ + 1) % capacity_;
+  next_ = next_ + 1 == capacity_ ? kept_ : next_ + 1;  // the kept prefix is never overwritten
   size_ = std::min(size_ + 1, capacity_);
   if (prioritized()) tree_->set(i, max_priority_);
   return i;
@@ -105,12 +105,23 @@ void ReplayMemory::restore_priorities(std::span<const float> priorities, float m
   max_priority_ = max_priority;
 }
 
-void ReplayMemory::set_position(int size, int next) {
-  if (size < 0 || size > capacity_ || next < 0 || next >= capacity_) {
+void ReplayMemory::set_position(int size, int next, int kept) {
+  if (size < 0 || size > capacity_ || next < 0 || next >= capacity_ || kept < 0 || kept > size ||
+      kept >= capacity_ || (kept > 0 && next < kept && size == capacity_)) {
     throw std::invalid_argument("ReplayMemory::set_position out of range");
   }
   size_ = size;
   next_ = next;
+  kept_ = kept;
+}
+
+void ReplayMemory::keep_first(int count) {
+  if (count < 0 || count != size_ || count >= capacity_ || next_ != size_) {
+    throw std::invalid_argument(
+        "ReplayMemory::keep_first: the kept slots must be all the memory holds, before it wraps, "
+        "with room left");
+  }
+  kept_ = count;
 }
 
 }  // namespace uavnav::rl

@@ -2,20 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace uavnav::rl {
 
-Trainer::Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed)
+Trainer::Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed, env::Policy* teacher)
     : game_(game),
       agent_(agent),
       seed_(seed),
+      teacher_(teacher),
       state_(game.new_initial_state(derive_seed(seed, Stream::kTrainEpisode, 0))),
       obs_(game.observation_size()),
       next_obs_(game.observation_size()),
       mask_(game.num_distinct_actions()),
-      next_mask_(game.num_distinct_actions()) {}
+      next_mask_(game.num_distinct_actions()) {
+  if (agent.config().demo_episodes > 0 && teacher == nullptr) {
+    throw std::invalid_argument("Trainer: agent.demo_episodes > 0 needs a teacher policy");
+  }
+}
 
 EpisodeStats Trainer::run_episode(int episode) {
   const auto e = static_cast<std::uint64_t>(episode);
@@ -25,13 +31,21 @@ EpisodeStats Trainer::run_episode(int episode) {
   stats.episode = episode;
   stats.epsilon = epsilon_at(agent_.config(), episode);
   agent_.begin_episode(episode);
-  game_.reset(*state_, derive_seed(seed_, Stream::kTrainEpisode, e));
+  const std::uint64_t episode_seed = derive_seed(seed_, Stream::kTrainEpisode, e);
+  const int demo_episodes = agent_.config().demo_episodes;
+  stats.demonstration = episode < demo_episodes;
+  if (stats.demonstration) teacher_->begin_episode(episode_seed);
+  game_.reset(*state_, episode_seed);
   state_->observation(obs_);
   state_->legal_actions_mask(mask_);
   double loss_sum = 0.0;
   while (!state_->is_terminal()) {
-    const int a = agent_.select_action(obs_, mask_, stats.epsilon, explore);  // line 8
-    const double r = state_->apply_action(a);                                 // line 9
+    const int a = stats.demonstration ? teacher_->select_action(*state_)
+                                      : agent_.select_action(obs_, mask_, stats.epsilon, explore);
+    if (mask_[static_cast<std::size_t>(a)] == 0) {  // Alg. 1 line 8, or the teacher's move
+      throw std::logic_error("Trainer: the teacher chose an action outside the agent's set");
+    }
+    const double r = state_->apply_action(a);  // line 9
     const bool done = state_->is_terminal();
     state_->observation(next_obs_);
     if (done) {
@@ -49,6 +63,7 @@ EpisodeStats Trainer::run_episode(int episode) {
     std::swap(obs_, next_obs_);
     std::swap(mask_, next_mask_);
   }
+  if (stats.demonstration && episode + 1 == demo_episodes) agent_.end_demonstrations();
   stats.mean_loss = stats.updates > 0 ? loss_sum / stats.updates : 0.0;
   if (!std::isfinite(stats.mean_loss) || !agent_.online().params().allFinite()) {
     const AgentConfig& c = agent_.config();

@@ -1,15 +1,19 @@
 // The components beyond the paper (agent.target, head, n_step, replay), each against a case
 // computed by hand or by an independent formula in the test: the dueling and branching
 // aggregations and their gradients, the sum-tree, importance weights and priority updates,
-// n-step returns, Double DQN and branching targets; and the determinism of the uavnav agent.
+// n-step returns, Double DQN and branching targets, the demonstrations' large-margin loss and
+// their teacher; and the determinism of the uavnav agent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "toy_game.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/env/policy.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/q_head.hpp"
 #include "uavnav/rl/sum_tree.hpp"
@@ -361,6 +365,130 @@ TEST(PrioritizedReplay, UpdateSetsThePriorityOfTheSampledSlot) {
   agent.memory().sample_prioritized(rng, 1, 1.0, batch);
   agent.update(batch);
   EXPECT_NEAR(agent.memory().priority_at(0), std::sqrt(delta + 0.01), 1e-5);
+}
+
+TEST(Demonstrations, LargeMarginLossByHand) {
+  // J = max_a [Q(a) + l [a != E]] - Q(E).
+  struct Case {
+    std::vector<float> q;
+    int expert;
+    float margin;
+    float want_loss;
+    int want_best;
+  };
+  const Case cases[] = {
+      {{1.0f, 2.0f, 0.5f}, 0, 0.8f, 1.8f, 1},  // 2 + 0.8 - 1
+      {{1.0f, 2.0f, 0.5f}, 1, 0.8f, 0.0f, 1},  // 1.8 and 1.3 stay below 2
+      {{1.0f, 2.0f, 0.5f}, 2, 0.8f, 2.3f, 1},  // 2.8 - 0.5
+      {{1.0f, 1.2f, 1.0f}, 1, 0.2f, 0.0f, 1},  // a tie with the expert: no loss
+      {{3.0f, 1.0f}, 1, 0.0f, 2.0f, 0},        // no margin: plain max - Q(E)
+      {{0.5f, 0.5f, 0.1f}, 2, 0.1f, 0.5f, 0},  // ties among the others: the lowest index
+  };
+  for (const Case& k : cases) {
+    int best = -1;
+    EXPECT_NEAR(large_margin_loss(k.q, k.expert, k.margin, &best), k.want_loss, 1e-6);
+    EXPECT_EQ(best, k.want_best);
+  }
+}
+
+// Q(x, .) of the online network through the agent's head.
+std::vector<float> q_values(DqnAgent& agent, const std::vector<float>& x) {
+  Workspace ws(agent.online(), 1);
+  for (int i = 0; i < static_cast<int>(x.size()); ++i) ws.input()(i, 0) = x[i];
+  forward(agent.online(), ws, 1);
+  std::vector<float> q(static_cast<std::size_t>(agent.num_actions()));
+  agent.head().joint_values(ws.output().data(), ws.input().data(), q.data());
+  return q;
+}
+
+TEST(Demonstrations, MarginLossMakesTheExpertsActionTheGreedyOne) {
+  const std::vector<float> x = {0.3f, -0.2f, 0.7f};
+  const int expert = 3;  // branching: m_0 = 1, m_1 = 1
+  const std::uint8_t none[4] = {0, 0, 0, 0};
+  for (const std::string head : {"joint", "dueling", "branching"}) {
+    AgentConfig c = components_config();
+    c.head = head;
+    c.learning_rate = 1e-2;
+    c.demo_margin = 0.8;
+    // The first seed whose untrained network does not already prefer the expert's action.
+    std::uint64_t seed = 1;
+    for (;; ++seed) {
+      DqnAgent probe(Algo::kUavnav, c, 3, 4, seed, {2, 2});
+      const auto q = q_values(probe, x);
+      if (std::max_element(q.begin(), q.end()) - q.begin() != expert) break;
+    }
+    // The loss of one update is the TD loss plus lambda_E J of the untrained Q.
+    c.demo_loss_weight = 0.0;
+    DqnAgent td_only(Algo::kUavnav, c, 3, 4, seed, {2, 2});
+    c.demo_loss_weight = 2.0;
+    DqnAgent agent(Algo::kUavnav, c, 3, 4, seed, {2, 2});
+    const float j0 = large_margin_loss(q_values(agent, x), expert, 0.8f, nullptr);
+    ASSERT_GT(j0, 0.0f) << head;
+    for (DqnAgent* a : {&td_only, &agent}) {
+      a->remember(x, expert, 0.0, x, none, true);
+      a->end_demonstrations();
+    }
+    Batch batch(3, 1);
+    Rng rng(5);
+    agent.memory().sample(rng, 1, batch);
+    const double with_margin = agent.update(batch);
+    EXPECT_NEAR(with_margin - td_only.update(batch), 2.0 * j0, 1e-4 * (1 + j0)) << head;
+    for (int k = 0; k < 400; ++k) agent.update(batch);
+    const auto q = q_values(agent, x);
+    float other = -1e30f;
+    for (int a = 0; a < 4; ++a)
+      if (a != expert) other = std::max(other, q[a]);
+    EXPECT_GT(q[expert] - other, 0.7f) << head;  // the margin, 0.8, nearly reached
+  }
+}
+
+// Plays the first legal joint action: a stand-in for the planner.
+class FirstLegal final : public env::Policy {
+ public:
+  void begin_episode(std::uint64_t) override { ++episodes; }
+  int select_action(const env::State& state) override {
+    for (int a = 0; a < state.num_distinct_actions(); ++a) {
+      if (state.is_legal(a)) {
+        chosen.push_back(a);
+        return a;
+      }
+    }
+    return -1;
+  }
+  std::string name() const override { return "first-legal"; }
+  int episodes = 0;
+  std::vector<int> chosen;
+};
+
+TEST(Demonstrations, TheTeacherPlaysTheFirstEpisodesAndTheyAreKept) {
+  ToyGame game;
+  AgentConfig c = components_config();
+  c.learn_start_steps = 8;
+  c.batch_size = 4;
+  c.replay_capacity = 64;
+  c.demo_episodes = 2;
+  DqnAgent agent(Algo::kUavnav, c, game.observation_size(), game.num_distinct_actions(), 3);
+  EXPECT_THROW(Trainer(game, agent, 3), std::invalid_argument);  // demonstrations need a teacher
+  FirstLegal teacher;
+  Trainer trainer(game, agent, 3, &teacher);
+  int demo_steps = 0;
+  for (int e = 0; e < 2; ++e) {
+    const EpisodeStats stats = trainer.run_episode(e);
+    EXPECT_TRUE(stats.demonstration);
+    demo_steps += stats.steps;
+  }
+  EXPECT_EQ(teacher.episodes, 2);
+  EXPECT_EQ(agent.memory().kept(), demo_steps);
+  const std::vector<int> demos = teacher.chosen;
+  ASSERT_EQ(static_cast<int>(demos.size()), demo_steps);
+  for (int i = 0; i < demo_steps; ++i) EXPECT_EQ(agent.memory().actions()[i], demos[i]) << i;
+  // The next episodes are the agent's, and never overwrite the demonstrations.
+  for (int e = 2; e < 8; ++e) EXPECT_FALSE(trainer.run_episode(e).demonstration);
+  EXPECT_EQ(teacher.episodes, 2);
+  EXPECT_EQ(agent.memory().kept(), demo_steps);
+  for (int i = 0; i < demo_steps; ++i) EXPECT_EQ(agent.memory().actions()[i], demos[i]) << i;
+  // dqn keeps no memory to hold them.
+  EXPECT_THROW(DqnAgent(Algo::kDqn, c, 3, 9, 1), ConfigError);
 }
 
 std::vector<float> train_uavnav_toy(std::uint64_t seed, const std::string& head) {

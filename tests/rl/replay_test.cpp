@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 namespace uavnav::rl {
@@ -35,6 +36,28 @@ TEST(Replay, RingOverwritesTheOldest) {
   EXPECT_EQ(m.actions()[1], 2);
   EXPECT_FALSE(m.done_at(1));
   EXPECT_TRUE(m.done_at(0));
+}
+
+TEST(Replay, KeptDemonstrationsSurviveTheWrap) {
+  ReplayMemory m(5, 2, 3);
+  push_n(m, 0, 2);
+  EXPECT_THROW(m.keep_first(1), std::invalid_argument);  // must be all it holds
+  m.keep_first(2);
+  EXPECT_EQ(m.kept(), 2);
+  EXPECT_TRUE(m.is_kept(1));
+  EXPECT_FALSE(m.is_kept(2));
+  // 2, 3, 4 fill slots 2..4; then 5, 6, 7 cycle over 2..4 again, never 0 or 1.
+  push_n(m, 2, 6);
+  EXPECT_EQ(m.size(), 5);
+  EXPECT_EQ(m.next_index(), 2);
+  const float want[5] = {0, 1, 5, 6, 7};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(m.rewards()[i], want[i]) << "slot " << i;
+  EXPECT_THROW(m.keep_first(5), std::invalid_argument);  // full and wrapped
+  // A checkpoint's position is checked: a kept prefix larger than the memory is refused.
+  EXPECT_THROW(m.set_position(5, 2, 6), std::invalid_argument);
+  EXPECT_THROW(m.set_position(5, 1, 2), std::invalid_argument);  // next inside the kept slots
+  m.set_position(5, 3, 2);
+  EXPECT_EQ(m.kept(), 2);
 }
 
 TEST(Replay, SamplingIsUniformWithReplacement) {

@@ -56,6 +56,7 @@ class AgentTraining {
   env::AgentView view_;
   env::AgentGame agent_game_;
   rl::DqnAgent agent_;
+  std::unique_ptr<env::Policy> teacher_;  // agent.demo_episodes > 0: the planner
   rl::Trainer trainer_;
 };
 

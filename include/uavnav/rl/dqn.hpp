@@ -38,6 +38,11 @@ TargetKind parse_target(const std::string& name);  // "max" | "double"; ConfigEr
 enum class ReplayKind { kUniform, kPrioritized };
 ReplayKind parse_replay(const std::string& name);  // "uniform" | "prioritized"; ConfigError
 
+// DQfD's large-margin loss (Hester et al. 2018, eq. 2) for one demonstration:
+// J = max_a [Q(s, a) + margin [a != expert]] - Q(s, expert), over all `q` (the actions' Q).
+// *best is the maximising action: the expert's when J = 0, else the lowest index of the ties.
+float large_margin_loss(std::span<const float> q, int expert, float margin, int* best);
+
 // Checks an agent section against its rows and rules in rl/config_rules.cpp (the limits of a
 // config file): [agent_uavnav]'s for kUavnav, else [agent]'s; throws ConfigError naming the key.
 void validate_agent_config(const AgentConfig& config, Algo algo = Algo::kDqnReplay);
@@ -127,6 +132,10 @@ class DqnAgent {
   // theta^- <- theta and the cached values are refreshed. Returns the loss.
   double update(const Batch& batch);
 
+  // Demonstrations (agent.demo_episodes): every transition stored so far is one, and stays in
+  // M for good (ReplayMemory::keep_first); updates add the margin loss on them.
+  void end_demonstrations();
+
   // v of eq. (25) for one next state under the current theta^- (0 when done).
   float bootstrap_value(std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                         bool done);
@@ -157,6 +166,7 @@ class DqnAgent {
                     bool done);
   void double_values(const Batch& batch);
   double general_loss(const Batch& batch);
+  double margin_loss(const Batch& batch, int j, float* dout);  // sample j, a demonstration
 
   Algo algo_;
   AgentConfig config_;
@@ -176,9 +186,10 @@ class DqnAgent {
   Eigen::VectorXf targets_;
   Eigen::VectorXf td_abs_;  // |y - Q(s, a)| per sample of the last update
   Eigen::VectorXf grad_;
-  std::vector<float> scratch_;   // num_actions: joint values
-  std::vector<float> qc_, dqc_;  // head components of one sample
-  std::vector<int> valid_;       // scratch for exploration
+  std::vector<float> scratch_;      // num_actions: joint values
+  std::vector<float> qc_, dqc_;     // head components of one sample
+  std::vector<float> margin_grad_;  // demonstrations: dL/d outputs of one action
+  std::vector<int> valid_;          // scratch for exploration
   // n-step: the last steps not yet stored, a ring of n (s, a, R).
   Eigen::MatrixXf pending_obs_;
   std::vector<int> pending_actions_;

@@ -95,12 +95,20 @@ class ReplayMemory {
   const std::vector<std::uint8_t>& done() const { return done_; }
   const std::vector<std::uint8_t>& next_masks() const { return next_masks_; }
   // Restores the ring position after the storage was filled from a checkpoint.
-  void set_position(int size, int next);
+  void set_position(int size, int next, int kept = 0);
+
+  // Demonstrations (DQfD): slots 0..count-1, all the memory holds so far, are kept for good;
+  // once full, the ring cycles over count..capacity-1. Requires count == size() < capacity()
+  // before the first wrap (std::invalid_argument otherwise).
+  void keep_first(int count);
+  int kept() const { return kept_; }
+  bool is_kept(int slot) const { return slot < kept_; }
 
  private:
   int capacity_, obs_size_, num_actions_;
   int size_ = 0;
   int next_ = 0;
+  int kept_ = 0;  // slots 0..kept_-1 are never overwritten (keep_first)
   Eigen::MatrixXf obs_, next_obs_;
   std::vector<int> actions_;
   Eigen::VectorXf rewards_;

@@ -5,13 +5,13 @@
 // boundary therefore continues exactly as an uninterrupted one.
 #pragma once
 
-#include <stdexcept>
-
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "uavnav/env/game.hpp"
+#include "uavnav/env/policy.hpp"
 #include "uavnav/rl/dqn.hpp"
 
 namespace uavnav::rl {
@@ -23,6 +23,7 @@ struct EpisodeStats {
   double mean_loss = 0.0;  // over the updates of the episode (0 if none)
   int updates = 0;
   int steps = 0;
+  bool demonstration = false;  // played by the teacher (agent.demo_episodes)
 };
 
 // Training produced a non-finite loss or weight. The message names the episode and the keys
@@ -34,9 +35,14 @@ class TrainingDiverged : public std::runtime_error {
 
 class Trainer {
  public:
-  Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed);
+  // `teacher` plays the first agent.demo_episodes episodes (DQfD's demonstrations; it must
+  // choose within the agent's mask); required when that key is > 0, else unused.
+  Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed,
+          env::Policy* teacher = nullptr);
 
-  // Plays training episode `episode` with epsilon_at(config, episode), learning as it goes.
+  // Plays training episode `episode` with epsilon_at(config, episode), learning as it goes;
+  // a demonstration episode is the teacher's (begin_episode with the episode's seed), and
+  // after the last one the agent keeps them (DqnAgent::end_demonstrations).
   // Throws TrainingDiverged when the episode's loss or the online weights are not finite.
   EpisodeStats run_episode(int episode);
   // The state of the episode just played (for environment-specific metrics).
@@ -46,6 +52,7 @@ class Trainer {
   const env::Game& game_;
   DqnAgent& agent_;
   std::uint64_t seed_;
+  env::Policy* teacher_;
   std::unique_ptr<env::State> state_;
   std::vector<float> obs_, next_obs_;
   std::vector<std::uint8_t> mask_, next_mask_;
