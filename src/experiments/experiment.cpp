@@ -10,7 +10,6 @@
 #include <set>
 
 #include "uavnav/core/atomic_file.hpp"
-#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"
@@ -18,6 +17,7 @@
 #include "uavnav/core/version.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/metrics.hpp"
+#include "uavnav/experiments/config_io.hpp"
 
 namespace uavnav::experiments {
 namespace {
@@ -381,20 +381,27 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
   std::vector<JobSpec> jobs;
   for (double value : spec.values) {
     const Config config = point_config(spec, value, extra_overrides);
-    // A job's key covers the sections its algorithm reads: the paper's agents [agent], the
-    // uavnav agent [agent_uavnav], the planner [planner], none of them the others' sections.
-    Config reads = config;
-    reads.planner = PlannerConfig{};
-    reads.oracle = OracleConfig{};
-    reads.agent_uavnav = uavnav_agent_defaults();
-    const std::string agent_config_text = config_to_toml(reads);
-    reads.agent = AgentConfig{};
-    const std::string baseline_config_text = config_to_toml(reads);
-    reads.agent_uavnav = config.agent_uavnav;
-    const std::string uavnav_config_text = config_to_toml(reads);
-    reads.agent_uavnav = uavnav_agent_defaults();
-    reads.planner = config.planner;
-    const std::string planner_config_text = config_to_toml(reads);
+    // A job's key covers the sections its algorithm reads, as JSON (values only, so a new
+    // key or a description elsewhere leaves it alone): the scenario's physics and
+    // [baseline] for all; then [agent] for the paper's agents, [agent_uavnav] for the uavnav
+    // agent, [planner] and [oracle] for the references, and [planner] for an agent it
+    // teaches (demo_episodes).
+    const nlohmann::json full = config_to_json(config);
+    const auto sections_text = [&](std::initializer_list<const char*> own, bool taught) {
+      nlohmann::json j = nlohmann::json::object();
+      for (const char* s :
+           {"scenario", "uplink", "backhaul", "propulsion", "data", "mdp", "baseline"}) {
+        j[s] = full.at(s);
+      }
+      for (const char* s : own) j[s] = full.at(s);
+      if (taught) j["planner"] = full.at("planner");
+      return j.dump();
+    };
+    const std::string baseline_config_text = sections_text({}, false);
+    const std::string agent_config_text = sections_text({"agent"}, config.agent.demo_episodes > 0);
+    const std::string uavnav_config_text =
+        sections_text({"agent_uavnav"}, config.agent_uavnav.demo_episodes > 0);
+    const std::string planner_config_text = sections_text({"planner", "oracle"}, false);
     for (const auto& algorithm : spec.algorithms) {
       for (int s = 0; s < seeds; ++s) {
         JobSpec job;

@@ -184,6 +184,23 @@ TEST(Experiment, SeedsAreConsecutiveAndBaselineJobsIgnoreTheAgent) {
   }
 }
 
+// An agent taught by the planner (demo_episodes) reads [planner]: its key follows it then, and
+// only then.
+TEST(Experiment, AnAgentsKeyCoversThePlannerOnlyWhenItTeaches) {
+  const auto specs =
+      load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  const auto uavnav_key = [&](const std::vector<std::string>& overrides) {
+    for (const auto& j : experiment_jobs(specs.front(), true, 1001, 1, overrides))
+      if (j.algorithm == "uavnav") return j.key;
+    return std::string();
+  };
+  const std::string taught = "agent_uavnav.demo_episodes=5";
+  ASSERT_FALSE(uavnav_key({}).empty());
+  EXPECT_EQ(uavnav_key({}), uavnav_key({"planner.candidates=8"}));
+  EXPECT_NE(uavnav_key({taught}), uavnav_key({taught, "planner.candidates=8"}));
+  EXPECT_NE(uavnav_key({}), uavnav_key({taught}));
+}
+
 TEST(Reproduce, ShippedExperimentFilesLoad) {
   const auto specs =
       load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
