@@ -36,8 +36,9 @@ int agent_obs() {
 }
 int obs_size(int which) { return which == 0 ? paper_obs() : which == 1 ? 16 : agent_obs(); }
 
-// A memory full of random transitions; about 40% of the next-state actions valid.
-void fill(DqnAgent& agent, int obs_size) {
+// A memory full of random transitions; about 40% of the next-state actions valid. The first
+// `demonstrations` are kept as demonstrations (their updates add the margin loss).
+void fill(DqnAgent& agent, int obs_size, int demonstrations = 0) {
   Rng rng(3);
   std::vector<float> s(obs_size), s2(obs_size);
   std::vector<std::uint8_t> mask(kActions);
@@ -48,6 +49,7 @@ void fill(DqnAgent& agent, int obs_size) {
     mask[0] = 1;
     agent.remember(s, static_cast<int>(rng.uniform_int(kActions)), rng.uniform(-1, 1), s2, mask,
                    rng.uniform() < 0.02);
+    if (k + 1 == demonstrations) agent.end_demonstrations();
   }
 }
 
@@ -57,7 +59,7 @@ void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
   const int obs = obs_size(static_cast<int>(st.range(0)));
   st.SetLabel("obs " + std::to_string(obs));
   DqnAgent agent(algo, config, obs, kActions, 1);
-  fill(agent, obs);
+  fill(agent, obs, variant == 5 ? 6000 : 0);
   uavnav::rl::Batch batch(obs, agent.batch_size());
   Rng rng(5);
   for (auto _ : st) {
@@ -100,16 +102,18 @@ BENCHMARK(BM_SelectAction)->Arg(0)->Arg(1)->Arg(2);
 // The update paths of the uavnav agent ([agent_uavnav]) on the agents' default input and a
 // full memory of 50,000 transitions. Argument: 0 = the uavnav agent as configured (Double DQN,
 // dueling, prioritized), 1 = prioritized replay alone (joint head, max target), 2 = dueling
-// alone, 3 = Double DQN alone, 4 = branching head (with Double DQN and prioritized replay).
+// alone, 3 = Double DQN alone, 4 = branching head (with Double DQN and prioritized replay),
+// 5 = the uavnav agent with its 100 episodes of demonstrations (6000 transitions) kept.
 void BM_UavnavUpdate(benchmark::State& st) {
   AgentConfig config = uavnav::uavnav_agent_defaults();
   const int variant = static_cast<int>(st.range(0));
-  if (variant != 0) {
+  if (variant != 0 && variant != 5) {
     config.target = variant == 3 || variant == 4 ? "double" : "max";
     config.head = variant == 2 ? "dueling" : variant == 4 ? "branching" : "joint";
     config.replay = variant == 1 || variant == 4 ? "prioritized" : "uniform";
   }
-  const char* names[] = {"uavnav", "prioritized", "dueling", "double", "branching"};
+  const char* names[] = {"uavnav", "prioritized", "dueling", "double", "branching",
+                         "uavnav, demonstrations"};
   const int obs = agent_obs();
   st.SetLabel(std::string(names[variant]) + ", obs " + std::to_string(obs));
   DqnAgent agent(Algo::kUavnav, config, obs, kActions, 1, {5, 5, 5});
@@ -127,13 +131,15 @@ void BM_UavnavUpdate(benchmark::State& st) {
   st.counters["updates_per_s"] =
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 4);
+BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 5);
 
 // Training throughput of the uavnav agent at |P| = 14: environment step, agent features,
 // epsilon-greedy action, n-step bookkeeping, prioritized draw and update (one per step, as
-// configured), timed per training episode (60 steps) after the memory warmed up.
+// configured), timed per training episode (60 steps) after the memory warmed up. The agent's
+// own episodes: the demonstrations cost what the planner does (BM_Planner*).
 void BM_UavnavTrainingEpisode(benchmark::State& st) {
   uavnav::Config c;
+  c.agent_uavnav.demo_episodes = 0;
   const uavnav::env::UavGame game(c, 1);
   const uavnav::env::AgentGame agent_game(game, uavnav::env::agent_view(c.agent_uavnav));
   DqnAgent agent(Algo::kUavnav, c.agent_uavnav, agent_game.observation_size(),

@@ -20,6 +20,8 @@ AgentConfig uavnav_agent_defaults() {
   a.n_step = 3;
   a.update_period = 2;
   a.replay = "prioritized";
+  a.demo_episodes = 100;  // the planner's, of the 4000 (docs/agents.md, "Demonstrations")
+  a.gamma = 0.95;
   return a;
 }
 

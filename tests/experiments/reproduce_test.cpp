@@ -194,11 +194,11 @@ TEST(Experiment, AnAgentsKeyCoversThePlannerOnlyWhenItTeaches) {
       if (j.algorithm == "uavnav") return j.key;
     return std::string();
   };
-  const std::string taught = "agent_uavnav.demo_episodes=5";
-  ASSERT_FALSE(uavnav_key({}).empty());
-  EXPECT_EQ(uavnav_key({}), uavnav_key({"planner.candidates=8"}));
+  const std::string alone = "agent_uavnav.demo_episodes=0", taught = "agent_uavnav.demo_episodes=5";
+  ASSERT_FALSE(uavnav_key({alone}).empty());
+  EXPECT_EQ(uavnav_key({alone}), uavnav_key({alone, "planner.candidates=8"}));
   EXPECT_NE(uavnav_key({taught}), uavnav_key({taught, "planner.candidates=8"}));
-  EXPECT_NE(uavnav_key({}), uavnav_key({taught}));
+  EXPECT_NE(uavnav_key({alone}), uavnav_key({taught}));
 }
 
 TEST(Reproduce, ShippedExperimentFilesLoad) {

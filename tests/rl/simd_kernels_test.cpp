@@ -234,7 +234,7 @@ TEST(SimdKernels, UavnavSimdScalarTrainsTheSameModel) {
   const std::string args =
       " --algo uavnav --points 6 --episodes 4 --seed 5 --quiet --set scenario.horizon_slots=20 "
       "--set agent_uavnav.learn_start_steps=16 --set agent_uavnav.replay_capacity=200 "
-      "--set agent_uavnav.hidden_units=24 --out ";
+      "--set agent_uavnav.hidden_units=24 --set agent_uavnav.demo_episodes=2 --out ";
   const auto train = [&](const char* level, const std::string& dir) {
     if (level == nullptr) {
       unsetenv("UAVNAV_SIMD");
