@@ -74,7 +74,7 @@ void register_agent_commands(CLI::App& app) {
   train
       ->add_option("--checkpoint-every", t->checkpoint_every,
                    "episodes between checkpoints; 0 = auto: 25, or episodes / 4 when more")
-      ->check(CLI::Range(1, 100000000))
+      ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
   train->add_flag("--quiet", t->quiet, "no progress output");
   add_config_options(train, t->config);

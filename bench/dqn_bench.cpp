@@ -59,7 +59,7 @@ void update_bench(benchmark::State& st, const char* optimizer, Algo algo) {
   const int obs = obs_size(static_cast<int>(st.range(0)));
   st.SetLabel("obs " + std::to_string(obs));
   DqnAgent agent(algo, config, obs, kActions, 1);
-  fill(agent, obs, variant == 5 ? 6000 : 0);
+  fill(agent, obs);
   uavnav::rl::Batch batch(obs, agent.batch_size());
   Rng rng(5);
   for (auto _ : st) {
@@ -112,12 +112,12 @@ void BM_UavnavUpdate(benchmark::State& st) {
     config.head = variant == 2 ? "dueling" : variant == 4 ? "branching" : "joint";
     config.replay = variant == 1 || variant == 4 ? "prioritized" : "uniform";
   }
-  const char* names[] = {"uavnav", "prioritized", "dueling", "double", "branching",
-                         "uavnav, demonstrations"};
+  const char* names[] = {"uavnav", "prioritized", "dueling",
+                         "double", "branching",   "uavnav, demonstrations"};
   const int obs = agent_obs();
   st.SetLabel(std::string(names[variant]) + ", obs " + std::to_string(obs));
   DqnAgent agent(Algo::kUavnav, config, obs, kActions, 1, {5, 5, 5});
-  fill(agent, obs);
+  fill(agent, obs, variant == 5 ? 6000 : 0);
   uavnav::rl::Batch batch(obs, agent.batch_size());
   Rng rng(5);
   for (auto _ : st) {

@@ -167,8 +167,8 @@ TEST(Hardening, HugeSizesAreRefusedBeforeAllocating) {
   EXPECT_EQ(net.status, 2) << net.output;
   EXPECT_NE(net.output.find("agent.hidden_units"), std::string::npos) << net.output;
   // A checkpoint stores the filled part of the memory, not its capacity.
-  const CliRun small = run("train --points 6 --episodes 2 --quiet --out " + (base / "d").string() +
-                           " --set agent.replay_capacity=1000000");
+  const CliRun small = run("train --points 6 --episodes 2 --quiet --checkpoint-every 0 --out " +
+                           (base / "d").string() + " --set agent.replay_capacity=1000000");
   ASSERT_EQ(small.status, 0) << small.output;
   EXPECT_LT(fs::file_size(base / "d" / "checkpoint.uavnav"), 2u << 20);
   // ... and resumes from it to the model of an uninterrupted run.
