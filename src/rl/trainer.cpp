@@ -40,9 +40,10 @@ EpisodeStats Trainer::run_episode(int episode) {
   state_->legal_actions_mask(mask_);
   double loss_sum = 0.0;
   while (!state_->is_terminal()) {
+    // Alg. 1 line 8, or the teacher's move (which must be in the agent's set).
     const int a = stats.demonstration ? teacher_->select_action(*state_)
                                       : agent_.select_action(obs_, mask_, stats.epsilon, explore);
-    if (mask_[static_cast<std::size_t>(a)] == 0) {  // Alg. 1 line 8, or the teacher's move
+    if (a < 0 || a >= static_cast<int>(mask_.size()) || mask_[static_cast<std::size_t>(a)] == 0) {
       throw std::logic_error("Trainer: the teacher chose an action outside the agent's set");
     }
     const double r = state_->apply_action(a);  // line 9
