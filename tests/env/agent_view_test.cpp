@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "support/small_scenario.hpp"
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/baselines.hpp"
@@ -17,12 +18,7 @@
 namespace uavnav::env {
 namespace {
 
-Config small() {
-  Config c;
-  c.scenario.num_points = 6;
-  c.scenario.horizon_slots = 20;
-  return c;
-}
+using testing::small_scenario;
 
 TEST(AgentEnv, SafeSetKeepsConstraint15AndStayingIsAlwaysIn) {
   const UavGame game(Config{}, 1);
@@ -52,7 +48,7 @@ TEST(AgentEnv, SafeSetKeepsConstraint15AndStayingIsAlwaysIn) {
 }
 
 TEST(AgentEnv, CoverageShapingChangesTheReturnByAConstant) {
-  const Config c = small();
+  const Config c = small_scenario();
   const UavGame game(c, 2);
   const AgentGame shaped(game, {ActionSet::kValid, Shaping::kCoverage, Features::kEnv});
   for (int k = 0; k < 5; ++k) {
@@ -109,7 +105,7 @@ TEST(AgentEnv, MoveFeaturesDescribeEachMove) {
 }
 
 TEST(AgentEnv, PoliciesActOnTheSimulatorUnderTheView) {
-  const UavGame game(small(), 4);
+  const UavGame game(small_scenario(), 4);
   const AgentGame agent_game(game, agent_view(AgentConfig{}));
   auto wrapped = agent_game.new_initial_state(11);
   auto plain = game.new_state(11);

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "support/small_scenario.hpp"
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/baselines.hpp"
@@ -15,21 +16,14 @@
 namespace uavnav::experiments {
 namespace {
 
-Config small() {
-  Config c;
-  c.scenario.num_points = 6;
-  c.scenario.horizon_slots = 20;
-  return c;
-}
+using testing::small_scenario;
 
-// Learning check on a real (small) scenario: a short fixed-seed run of dqn-replay improves the
-// greedy return over the untrained network on test episodes. Deterministic; no retries.
 // The lookahead features are the one-step shaped rewards greedy-shaped ranks the actions by:
 // a network whose outputs are all 0 adds nothing to that prior, so acting on Q = prior + 0
 // plays greedy-shaped with ties to the lowest index (baseline.greedy_tie_break = first)
 // slot by slot, for the joint and the dueling head.
 TEST(AgentEnv, LookaheadPriorWithAZeroNetworkPlaysGreedyShaped) {
-  Config c = small();
+  Config c = small_scenario();
   c.baseline.greedy_tie_break = "first";
   const env::UavGame game(c, 2);
   const env::AgentView view{env::ActionSet::kSafe, env::Shaping::kCoverage,
@@ -54,8 +48,10 @@ TEST(AgentEnv, LookaheadPriorWithAZeroNetworkPlaysGreedyShaped) {
   }
 }
 
+// Learning check on a real (small) scenario: a short fixed-seed run of dqn-replay improves the
+// greedy return over the untrained network on test episodes. Deterministic; no retries.
 TEST(AgentEnv, ShortTrainingImprovesTheReturnOnASmallScenario) {
-  Config c = small();
+  Config c = small_scenario();
   c.agent.epsilon_decay_episodes = 60;
   const env::UavGame game(c, 5);
   const env::AgentGame agent_game(game, env::agent_view(c.agent));
