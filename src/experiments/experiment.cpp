@@ -380,7 +380,15 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
   const int seeds = seeds_override > 0 ? seeds_override : budget.seeds;
   std::vector<JobSpec> jobs;
   for (double value : spec.values) {
-    const Config config = point_config(spec, value, extra_overrides);
+    Config config = point_config(spec, value, extra_overrides);
+    AgentConfig& uavnav = config.agent_uavnav;
+    if (quick && uavnav.demo_episodes > 0 && uavnav.train_episodes > 0) {
+      // --quick trains the uavnav agent on the quick budget; its demonstrations keep their
+      // share of its own budget (100 of 4000: one episode of a quick run), not all of it.
+      const std::int64_t share = static_cast<std::int64_t>(uavnav.demo_episodes) *
+                                 budget.train_episodes / uavnav.train_episodes;
+      uavnav.demo_episodes = static_cast<int>(std::max<std::int64_t>(1, share));
+    }
     // A job's key covers the sections its algorithm reads, as JSON (values only, so a new
     // key or a description elsewhere leaves it alone): the scenario's physics and
     // [baseline] for all; then [agent] for the paper's agents, [agent_uavnav] for the uavnav

@@ -2,6 +2,8 @@
 // ranks, resumable after an interruption, and bad input refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -199,6 +201,25 @@ TEST(Experiment, AnAgentsKeyCoversThePlannerOnlyWhenItTeaches) {
   EXPECT_EQ(uavnav_key({alone}), uavnav_key({alone, "planner.candidates=8"}));
   EXPECT_NE(uavnav_key({taught}), uavnav_key({taught, "planner.candidates=8"}));
   EXPECT_NE(uavnav_key({alone}), uavnav_key({taught}));
+}
+
+// --quick, a smoke test, trains the uavnav agent on the quick budget, and its demonstrations
+// keep their share of its own budget instead of taking the whole run.
+TEST(Experiment, QuickRunsScaleTheDemonstrations) {
+  const auto specs =
+      load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  const ExperimentSpec& spec = specs.front();
+  const AgentConfig defaults = uavnav_agent_defaults();
+  for (const bool quick : {true, false}) {
+    for (const auto& j : experiment_jobs(spec, quick, 1001, 1, {})) {
+      if (j.algorithm != "uavnav") continue;
+      const int share = static_cast<int>(static_cast<std::int64_t>(defaults.demo_episodes) *
+                                         spec.quick.train_episodes / defaults.train_episodes);
+      EXPECT_EQ(j.config.agent_uavnav.demo_episodes,
+                quick ? std::max(1, share) : defaults.demo_episodes);
+      EXPECT_EQ(j.train_episodes, quick ? spec.quick.train_episodes : defaults.train_episodes);
+    }
+  }
 }
 
 TEST(Reproduce, ShippedExperimentFilesLoad) {
