@@ -197,11 +197,14 @@ TEST(SimdKernels, TheTableHoldsEachLevelsKernels) {
     ASSERT_NE(k.adam, nullptr) << detail::simd_level_name(level);
     ASSERT_NE(k.gemm, nullptr) << detail::simd_level_name(level);
   }
-  EXPECT_EQ(detail::simd_kernels(SimdLevel::kScalar).gemm,
-            detail::simd_kernels(detail::supported_simd_levels().front()).gemm);
-  if (detail::supported_simd_levels().size() > 1) {
-    EXPECT_NE(detail::simd_kernels(SimdLevel::kScalar).gemm,
-              detail::simd_kernels(detail::best_simd_level()).gemm);
+  // Each level has its own kernels (a table entry pointing at another level's would pass the
+  // bit-identity tests while never running the wider code).
+  const auto levels = detail::supported_simd_levels();
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      EXPECT_NE(detail::simd_kernels(levels[i]).gemm, detail::simd_kernels(levels[k]).gemm);
+      EXPECT_NE(detail::simd_kernels(levels[i]).adam, detail::simd_kernels(levels[k]).adam);
+    }
   }
   EXPECT_THROW(detail::simd_kernels(static_cast<SimdLevel>(99)), std::invalid_argument);
 }
