@@ -38,10 +38,14 @@ struct UavState::Episode {
   double bits_per_log2_unit = 0.0;              // subchannel bandwidth * slot_s
   std::vector<int> device_point;                // per device
   std::vector<std::uint8_t> point_has_devices;  // per point (b: 0)
+  std::vector<double> device_x_m, device_y_m;   // per device (layout.devices, as arrays)
   std::vector<int> cov_start;                   // CSR: devices within coverage of point p
   std::vector<int> cov_devices;                 //   (horizontal distance <= coverage_radius_m)
-  std::vector<std::uint8_t> in_coverage;        // [p * I + i]
-  std::vector<double> gain_w;                   // [(p * U + u) * I + i]: eq. (3) received power
+  // eq. (3) received power of the covered devices, per (point, UAV) in coverage order:
+  // [cov_start[p] * U + u * n_p + k], n_p = cov_start[p + 1] - cov_start[p]. The powers of the
+  // other pairs (interference, eq. 4) are computed when needed (UavGame::device_gain_w): the
+  // whole P x U x I table would cost more to fill at every reset than the slots read of it.
+  std::vector<double> cov_gain_w;
 };
 
 namespace {
@@ -132,6 +136,8 @@ void UavGame::init_tables() {
         speed_class_mps_.push_back(l.length_m / sc.slot_s);
       }
   const int num_classes = static_cast<int>(speed_class_mps_.size());
+  point_num_moves_.resize(num_points_);
+  for (int p = 0; p < num_points_; ++p) point_num_moves_[p] = graph_.degree(p) + 1;
   move_target_.assign(static_cast<size_t>(num_points_) * moves_per_uav_, -1);
   move_speed_id_.assign(move_target_.size(), -1);
   for (int p = 0; p < num_points_; ++p) {
@@ -158,6 +164,9 @@ void UavGame::init_tables() {
   // eqs. (6)-(7): backhaul capacity of UAV u at point p.
   const auto& bh = config_.backhaul;
   const double bh_tx_w = channel::dbm_to_w(bh.tx_power_dbm);
+  backhaul_tx_w_ = bh_tx_w;
+  uplink_noise_w_ = channel::dbm_to_w(config_.uplink.noise_dbm);
+  sinr_threshold_linear_ = channel::db_to_ratio(config_.uplink.sinr_threshold_db);
   const double bh_noise_w = channel::dbm_to_w(bh.noise_dbm);
   backhaul_capacity_bps_.assign(static_cast<size_t>(num_points_) * num_uavs_, 0.0);
   const scenario::Point& b = graph_.points[kBsPoint];
@@ -191,25 +200,10 @@ void UavGame::init_tables() {
   }
 }
 
-double UavGame::uplink_gain_w(int u, double ground_m) const {
-  const double x = ground_m * (1.0 / kGainStepM);
-  const int k = static_cast<int>(x);
-  double t = x - k;
-  int b = k - 1;  // nodes b..b+3 at t = -1, 0, 1, 2 (one-sided at the origin, where the
-  if (b < 0) {    // elevation angle has a kink as a function of the signed distance)
-    b = 0;
-    t -= 1.0;
-  }
-  if (!(ground_m >= 0.0) || b + 3 >= gain_table_size_)
-    return channel::received_power_w(
-        channel::dbm_to_w(config_.uplink.tx_power_dbm),
-        channel::mean_path_loss_db(graph_.uav_altitudes_m[u], ground_m, config_.uplink));
-  const double* g = &gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + b];
-  // Cubic Lagrange interpolation on the uniform grid (reset inlines the same arithmetic).
-  const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
-  const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
-  const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
-  return w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+double UavGame::exact_uplink_gain_w(int u, double ground_m) const {
+  return channel::received_power_w(
+      channel::dbm_to_w(config_.uplink.tx_power_dbm),
+      channel::mean_path_loss_db(graph_.uav_altitudes_m[u], ground_m, config_.uplink));
 }
 
 int UavGame::encode_action(std::span<const int> moves) const {
@@ -306,48 +300,31 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
   ep->num_device_points = 0;
   for (int p = 0; p < P; ++p) ep->num_device_points += ep->point_has_devices[p];
   // Coverage (horizontal distance <= coverage_radius_m) and eq. (3) received powers.
-  const auto& up = config_.uplink;
-  const double r2 = up.coverage_radius_m * up.coverage_radius_m;
+  const double r2 = config_.uplink.coverage_radius_m * config_.uplink.coverage_radius_m;
+  ep->device_x_m.resize(I);
+  ep->device_y_m.resize(I);
+  for (int i = 0; i < I; ++i) {
+    ep->device_x_m[i] = layout.devices[i].x_m;
+    ep->device_y_m[i] = layout.devices[i].y_m;
+  }
   ep->cov_start.assign(P + 1, 0);
   ep->cov_devices.clear();
-  ep->in_coverage.assign(static_cast<size_t>(P) * I, 0);
-  ep->gain_w.resize(static_cast<size_t>(P) * U * I);
-  // The hot part of reset: P * I * U gains. The interpolation weights depend on the distance
-  // only, so they are shared by the U altitudes (same arithmetic as uplink_gain_w).
-  const double* table = gain_table_w_.data();
-  const int table_size = gain_table_size_;
-  double* gains = ep->gain_w.data();
   for (int p = 0; p < P; ++p) {
-    const scenario::Point& pt = graph_.points[p];
-    for (int i = 0; i < I; ++i) {
-      const double dx = layout.devices[i].x_m - pt.x_m, dy = layout.devices[i].y_m - pt.y_m;
-      const double ground2 = dx * dx + dy * dy;
-      if (ground2 <= r2) {
-        ep->in_coverage[p * I + i] = 1;
+    for (int i = 0; i < I; ++i)
+      if (ground_distance2_m2(p, ep->device_x_m[i], ep->device_y_m[i]) <= r2)
         ep->cov_devices.push_back(i);
-      }
-      const double ground_m = std::sqrt(ground2);
-      const double x = ground_m * (1.0 / kGainStepM);
-      const int k = static_cast<int>(x);
-      double t = x - k;
-      int b = k - 1;
-      if (b < 0) {
-        b = 0;
-        t -= 1.0;
-      }
-      if (b + 3 >= table_size) {  // beyond the table (explicit layouts only)
-        for (int u = 0; u < U; ++u) gains[(p * U + u) * I + i] = uplink_gain_w(u, ground_m);
-        continue;
-      }
-      const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
-      const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
-      const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
-      for (int u = 0; u < U; ++u) {
-        const double* g = table + static_cast<size_t>(u) * table_size + b;
-        gains[(p * U + u) * I + i] = w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+    ep->cov_start[p + 1] = static_cast<int>(ep->cov_devices.size());
+  }
+  ep->cov_gain_w.resize(ep->cov_devices.size() * U);
+  for (int p = 0; p < P; ++p) {
+    const int first = ep->cov_start[p], n_p = ep->cov_start[p + 1] - first;
+    for (int u = 0; u < U; ++u) {
+      double* packed = ep->cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
+      for (int k = 0; k < n_p; ++k) {
+        const int i = ep->cov_devices[first + k];
+        packed[k] = device_gain_w(u, p, ep->device_x_m[i], ep->device_y_m[i]);
       }
     }
-    ep->cov_start[p + 1] = static_cast<int>(ep->cov_devices.size());
   }
   s.reset_from(std::move(ep));
 }
@@ -371,6 +348,8 @@ UavState::UavState(const UavGame& game) : game_(&game) {
   served_capacity_ = max_devices;
   served_scratch_.assign(static_cast<size_t>(U) * max_devices, 0);
   served_count_.assign(U, 0);
+  best_power_w_.assign(max_devices, -1.0);
+  best_uav_.assign(max_devices, -1);
   dyn_.record.uav_points.assign(U, 0);
   dyn_.record.uav_propulsion_energy_j.assign(U, 0.0);
   dyn_.record.uav_backhaul_energy_j.assign(U, 0.0);
@@ -402,6 +381,8 @@ void UavState::reset_from(std::shared_ptr<const Episode> episode) {
   if (ep.num_devices > served_capacity_) {  // only for explicit layouts above the config's count
     served_capacity_ = ep.num_devices;
     served_scratch_.assign(static_cast<size_t>(U) * served_capacity_, 0);
+    best_power_w_.assign(served_capacity_, -1.0);
+    best_uav_.assign(served_capacity_, -1);
   }
   dyn_.buffer_bits.assign(ep.num_devices, 0.0);  // buffers start empty
   std::fill(dyn_.carried_bits.begin(), dyn_.carried_bits.end(), 0.0);
@@ -433,7 +414,7 @@ double UavState::uav_speed_mps(int u) const {
 }
 
 int UavState::num_moves(int u) const {
-  return uav_alive(u) ? game_->graph_.degree(dyn_.uav_point[u]) + 1 : 1;
+  return uav_alive(u) ? game_->point_num_moves_[dyn_.uav_point[u]] : 1;
 }
 
 int UavState::num_devices() const { return dyn_.episode->num_devices; }
@@ -445,10 +426,28 @@ std::span<const int> UavState::devices_in_coverage(int p) const {
                static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
 }
 
-std::span<const double> UavState::episode_gain_w() const { return dyn_.episode->gain_w; }
-std::span<const std::uint8_t> UavState::episode_in_coverage() const {
-  return dyn_.episode->in_coverage;
+std::vector<double> UavState::episode_gain_w() const {
+  const UavGame& g = *game_;
+  const Episode& ep = *dyn_.episode;
+  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  std::vector<double> gain(static_cast<size_t>(P) * U * I);
+  for (int p = 0; p < P; ++p)
+    for (int u = 0; u < U; ++u)
+      for (int i = 0; i < I; ++i)
+        gain[static_cast<size_t>(p * U + u) * I + i] =
+            g.device_gain_w(u, p, ep.device_x_m[i], ep.device_y_m[i]);
+  return gain;
 }
+
+std::vector<std::uint8_t> UavState::episode_in_coverage() const {
+  const Episode& ep = *dyn_.episode;
+  const int P = game_->num_points_, I = ep.num_devices;
+  std::vector<std::uint8_t> cov(static_cast<size_t>(P) * I, 0);
+  for (int p = 0; p < P; ++p)
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) cov[p * I + ep.cov_devices[c]] = 1;
+  return cov;
+}
+
 std::span<const int> UavState::episode_device_point() const { return dyn_.episode->device_point; }
 
 double UavState::ee_ref_bit_per_j() const { return dyn_.episode->ee_ref_bit_per_j; }
@@ -473,14 +472,23 @@ void UavState::legal_actions_mask(std::span<std::uint8_t> mask) const {
     std::fill(mask.begin(), mask.end(), 0);
     return;
   }
-  const int U = g.num_uavs_;
-  int limit[32];
-  for (int u = 0; u < U; ++u) limit[u] = num_moves(u);
-  const int* digit = g.action_digit_.data();
-  for (int a = 0; a < g.num_actions_; ++a, digit += U) {
-    bool ok = true;
-    for (int u = 0; u < U; ++u) ok &= digit[u] < limit[u];
-    mask[a] = ok;
+  // The joint action is a base-M number with UAV 0 as the lowest digit, so the mask is a
+  // product: the block of the first u digits, repeated for each legal move of UAV u and zero
+  // for the others.
+  const int U = g.num_uavs_, M = g.moves_per_uav_;
+  std::uint8_t* m = mask.data();
+  const int limit0 = num_moves(0);
+  for (int d = 0; d < M; ++d) m[d] = d < limit0;
+  std::size_t block = static_cast<std::size_t>(M);
+  for (int u = 1; u < U; ++u) {
+    const int limit = num_moves(u);
+    for (int d = 1; d < M; ++d) {
+      if (d < limit)
+        std::memcpy(m + d * block, m, block);
+      else
+        std::memset(m + d * block, 0, block);
+    }
+    block *= static_cast<std::size_t>(M);
   }
 }
 
@@ -622,50 +630,75 @@ void UavState::uplink(SlotTotals& totals) {
   const UavGame& g = *game_;
   const Episode& ep = *dyn_.episode;
   const Config& cfg = g.config_;
-  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  const int U = g.num_uavs_, P = g.num_points_;
   const unsigned active = totals.active;
   const int t = dyn_.t;
   StepRecord& r = dyn_.record;
   double* buf = dyn_.buffer_bits.data();
-  // Association (channel::wins_max_sinr): among the active UAVs within coverage, the one with
-  // the highest received power (= the interference-free SINR, the noise being common); ties
-  // to the lowest UAV index.
-  const double* gain = ep.gain_w.data();
-  const std::uint8_t* in_cov = ep.in_coverage.data();
+  // Association: among the active UAVs within coverage, the one with the highest received
+  // power (= the interference-free SINR, the noise being common); ties to the lowest UAV index.
+  // The rule of channel::associate_max_sinr, as a running maximum over the UAVs in index order
+  // (strictly greater replaces, so a tie keeps the lower index), on the packed covered rows.
+  const int* cov_devices = ep.cov_devices.data();
+  double* best_w = best_power_w_.data();
+  int* best_uav = best_uav_.data();
+  for (int u = 0; u < U; ++u) {
+    if (!(active >> u & 1u)) continue;
+    const int p = dyn_.uav_point[u];
+    const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
+    const double* power_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
+    const int* devices = cov_devices + first;
+    for (int k = 0; k < n_p; ++k) {
+      const int i = devices[k];
+      if (power_w[k] > best_w[i]) {
+        best_w[i] = power_w[k];
+        best_uav[i] = u;
+      }
+    }
+  }
+  // served: positions in the UAV's coverage list, in device order (= subchannel order).
   int* served = served_scratch_.data();
   const int stride = served_capacity_;
   for (int u = 0; u < U; ++u) {
     served_count_[u] = 0;
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
+    const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     int count = 0;
-    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
-      const int i = ep.cov_devices[c];
-      const auto power_of = [&](int v) {
-        const int pv = dyn_.uav_point[v];
-        return (active >> v & 1u) && in_cov[pv * I + i]
-                   ? gain[static_cast<size_t>(pv * U + v) * I + i]
-                   : -1.0;
-      };
-      if (channel::wins_max_sinr(u, U, power_of)) served[u * stride + count++] = i;
-    }
+    for (int k = 0; k < n_p; ++k)
+      if (best_uav[cov_devices[first + k]] == u) served[u * stride + count++] = k;
     served_count_[u] = count;
   }
-  const double noise_w = channel::dbm_to_w(cfg.uplink.noise_dbm);
-  const double threshold = channel::db_to_ratio(cfg.uplink.sinr_threshold_db);
+  for (int u = 0; u < U; ++u) {  // back to "no candidate" for the next slot
+    if (!(active >> u & 1u)) continue;
+    const int p = dyn_.uav_point[u];
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
+      best_w[cov_devices[c]] = -1.0;
+      best_uav[cov_devices[c]] = -1;
+    }
+  }
+  const double noise_w = g.uplink_noise_w_;
+  const double threshold = g.sinr_threshold_linear_;
+  const double* dev_x = ep.device_x_m.data();
+  const double* dev_y = ep.device_y_m.data();
   for (int u = 0; u < U; ++u) {
     const int n_u = served_count_[u];
     if (n_u == 0) continue;
     const int p = dyn_.uav_point[u];
-    const double* gu = gain + static_cast<size_t>(p * U + u) * I;
+    const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
+    const double* own_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     double bits_u = 0.0;
     for (int k = 0; k < n_u; ++k) {
-      const int i = served[u * stride + k];
+      const int pos = served[u * stride + k];
+      const int i = cov_devices[first + pos];
       // eq. (4): interference from the devices on subchannel k at the other UAVs.
       double interference_w = 0.0;
-      for (int v = 0; v < U; ++v)
-        if (v != u && k < served_count_[v]) interference_w += gu[served[v * stride + k]];
-      const double sinr = gu[i] / (interference_w + noise_w);
+      for (int v = 0; v < U; ++v) {
+        if (v == u || k >= served_count_[v]) continue;
+        const int j = cov_devices[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
+        interference_w += g.device_gain_w(u, p, dev_x[j], dev_y[j]);
+      }
+      const double sinr = own_w[pos] / (interference_w + noise_w);
       if (!(sinr > threshold)) continue;  // eq. (5): no rate below gamma_th
       double bits = buf[i];
       // min(rate * slot_s, buffer); log2 only when the cheap lower bound does not settle it.
@@ -694,7 +727,7 @@ void UavState::backhaul(SlotTotals& totals) {
   const Config& cfg = g.config_;
   const int U = g.num_uavs_, P = g.num_points_;
   StepRecord& r = dyn_.record;
-  const double bh_tx_w = channel::dbm_to_w(cfg.backhaul.tx_power_dbm);
+  const double bh_tx_w = g.backhaul_tx_w_;
   for (int u = 0; u < U; ++u) {
     if (!(totals.active >> u & 1u) || !(dyn_.carried_bits[u] > 0.0)) continue;
     const double capacity_bps = g.backhaul_capacity_bps_[dyn_.uav_point[u] * U + u];
@@ -847,6 +880,8 @@ void UavState::copy_from(const State& other) {
   if (served_capacity_ < o->served_capacity_) {
     served_capacity_ = o->served_capacity_;
     served_scratch_.resize(o->served_scratch_.size());
+    best_power_w_.assign(served_capacity_, -1.0);
+    best_uav_.assign(served_capacity_, -1);
   }
 }
 

@@ -11,6 +11,7 @@
 //   5. AoI at b (eqs. 13-14), EE (eq. 12), constraints (15)-(18), reward (eq. 19).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -98,7 +99,34 @@ class UavGame final : public Game {
   // eqs. (1)-(3): received power (W) at UAV u of a device ground_m away horizontally, from
   // the per-scenario table (cubic interpolation on a 0.5 m grid, relative error < 1e-8;
   // exact channel:: evaluation beyond the table). What the environment uses.
-  double uplink_gain_w(int u, double ground_m) const;
+  // Inline: the uplink's interference (eq. 4) calls it for every interfering device.
+  double uplink_gain_w(int u, double ground_m) const {
+    const double x = ground_m * (1.0 / kGainStepM);
+    if (!(x < gain_table_size_)) return exact_uplink_gain_w(u, ground_m);  // also NaN
+    const int k = static_cast<int>(x);
+    double t = x - k;
+    int b = k - 1;  // nodes b..b+3 at t = -1, 0, 1, 2 (one-sided at the origin, where the
+    if (b < 0) {    // elevation angle has a kink as a function of the signed distance)
+      b = 0;
+      t -= 1.0;
+    }
+    if (!(ground_m >= 0.0) || b + 3 >= gain_table_size_) return exact_uplink_gain_w(u, ground_m);
+    const double* g = &gain_table_w_[static_cast<std::size_t>(u) * gain_table_size_ + b];
+    // Cubic Lagrange interpolation on the uniform grid.
+    const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
+    const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
+    const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
+    return w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+  }
+  // The same for a device at (x_m, y_m) and UAV u flying over trajectory point `point`.
+  double device_gain_w(int u, int point, double x_m, double y_m) const {
+    return uplink_gain_w(u, std::sqrt(ground_distance2_m2(point, x_m, y_m)));
+  }
+  // Squared horizontal distance from trajectory point `point` to (x_m, y_m), m^2.
+  double ground_distance2_m2(int point, double x_m, double y_m) const {
+    const double dx = x_m - graph_.points[point].x_m, dy = y_m - graph_.points[point].y_m;
+    return dx * dx + dy * dy;
+  }
   // eq. (7) capacity of UAV u's backhaul at `point` (0 beyond backhaul.range_m).
   double backhaul_capacity_bps(int point, int u) const {
     return backhaul_capacity_bps_[point * num_uavs_ + u];
@@ -120,6 +148,7 @@ class UavGame final : public Game {
  private:
   friend class UavState;
   void init_tables();
+  double exact_uplink_gain_w(int u, double ground_m) const;  // channel:: model, no table
 
   Config config_;
   scenario::TrajectoryGraph graph_;
@@ -132,6 +161,7 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
+  std::vector<int> point_num_moves_;      // per point: degree + 1 (staying is a move)
   std::vector<int> move_target_;          // [point * moves_per_uav + move] -> point or -1
   std::vector<int> move_speed_id_;        // same index -> speed class (0 = loiter)
   std::vector<double> speed_class_mps_;   // speed of each class
@@ -139,6 +169,9 @@ class UavGame final : public Game {
   std::vector<double> flight_speed_mps_;  // speed after that transition
   double min_flight_energy_j_ = 0.0, max_flight_energy_j_ = 0.0;  // over flight_energy_j_
   std::vector<double> backhaul_capacity_bps_;                     // [point * num_uavs + u], eq. (7)
+  double backhaul_tx_w_ = 0.0;                                    // backhaul.tx_power_dbm in W
+  double uplink_noise_w_ = 0.0;                                   // uplink.noise_dbm in W
+  double sinr_threshold_linear_ = 0.0;       // uplink.sinr_threshold_db as a ratio
   std::vector<int> action_digit_;            // [joint * num_uavs + u] -> move of UAV u
   static constexpr double kGainStepM = 0.5;  // grid of the uplink gain table
   int gain_table_size_ = 0;                  // nodes per UAV, at 0, 0.5, 1, ... m
@@ -192,10 +225,10 @@ class UavState final : public State {
   std::span<const int> devices_in_coverage(int p) const;
   // The EE that normalises this episode's reward (eq. 19), bit/J.
   double ee_ref_bit_per_j() const;
-  // This episode's precomputed uplink tables, read-only (reference implementations): received
-  // power [(p * U + u) * I + i] (eq. 3), coverage [p * I + i], and each device's point.
-  std::span<const double> episode_gain_w() const;
-  std::span<const std::uint8_t> episode_in_coverage() const;
+  // This episode's uplink tables, for reference implementations (computed on each call):
+  // received power [(p * U + u) * I + i] (eq. 3), coverage [p * I + i], each device's point.
+  std::vector<double> episode_gain_w() const;
+  std::vector<std::uint8_t> episode_in_coverage() const;
   std::span<const int> episode_device_point() const;
   double carried_bits(int u) const { return dyn_.carried_bits[u]; }
   // Stamp (slot) of the freshest undelivered packet from point p that UAV u holds, or -1.
@@ -249,6 +282,9 @@ class UavState final : public State {
   int served_capacity_ = 0;          // row length of served_scratch_
   std::vector<int> served_scratch_;  // [u * capacity + k]: device on subchannel k
   std::vector<int> served_count_;    // per UAV
+  // Association's running maximum per device (power, UAV); -1 between slots.
+  std::vector<double> best_power_w_;
+  std::vector<int> best_uav_;
 };
 
 }  // namespace uavnav::env
