@@ -44,6 +44,26 @@ def vector_env(num_envs, batches):
     return num_envs * batches / (time.perf_counter() - t0)
 
 
+def vector_env_per_uav(num_envs, batches):
+    """The same uniform valid joint actions, drawn as the NumPy loop draws them: one uniform
+    move per UAV among its legal ones. The joint mask is a product over the UAVs, so UAV u's
+    legal moves are the d with mask[d * M**u] set (the others staying is always legal)."""
+    vec = uavnav.VectorEnv(num_envs, seed=1, num_threads=1, mask="valid")
+    rng = np.random.default_rng(1)
+    _, info = vec.reset()
+    num_uavs, moves = vec.num_uavs, vec.moves_per_uav
+    columns = np.array([[d * moves ** u for d in range(moves)] for u in range(num_uavs)])
+    place = moves ** np.arange(num_uavs)
+    u01 = np.empty((num_envs, num_uavs))
+    t0 = time.perf_counter()
+    for _ in range(batches):
+        legal = info["action_mask"][:, columns].sum(axis=2)  # [N, U] legal moves per UAV
+        rng.random(out=u01)
+        actions = ((u01 * legal).astype(np.int64) * place).sum(axis=1)
+        _, _, _, _, info = vec.step(actions)
+    return num_envs * batches / (time.perf_counter() - t0)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=200000, help="env steps per measurement")
@@ -57,6 +77,9 @@ def main():
             ("single env from Python (UavRelayEnv.step)", single_env(n // 10))]
     for envs in (1, 64, 256):
         rows.append((f"VectorEnv, {envs} envs, 1 thread", vector_env(envs, max(1, n // envs))))
+    for envs in (64, 256):
+        rows.append((f"VectorEnv, {envs} envs, 1 thread, per-UAV moves",
+                     vector_env_per_uav(envs, max(1, n // envs))))
     print("| loop | env steps/s | vs the C++ loop | vs the NumPy loop |")
     print("|---|---|---|---|")
     for name, rate in rows:

@@ -573,8 +573,11 @@ PYBIND11_MODULE(_uavnav, m) {
       .def_property_readonly("num_envs", &VectorEnv::size)
       .def_property_readonly("num_actions",
                              [](const VectorEnv& v) { return v.scenario().num_actions(); })
-      .def_property_readonly("obs_size",
-                             [](const VectorEnv& v) { return v.scenario().obs_size(); });
+      .def_property_readonly("obs_size", [](const VectorEnv& v) { return v.scenario().obs_size(); })
+      .def_property_readonly("num_uavs",
+                             [](const VectorEnv& v) { return v.scenario().game().num_uavs(); })
+      .def_property_readonly(
+          "moves_per_uav", [](const VectorEnv& v) { return v.scenario().game().moves_per_uav(); });
 
   py::class_<Policy>(m, "Policy")
       .def(py::init<const std::string&, const Env&>(), py::arg("spec"), py::arg("env"),

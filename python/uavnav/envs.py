@@ -202,6 +202,9 @@ class VectorEnv:
         self._core = _uavnav.VectorEnv(int(num_envs), path, overrides, _seed("seed", seed),
                                        int(num_threads), obs_mode, mask)
         self.num_envs = self._core.num_envs
+        # Joint action = sum over UAVs u of move_u * moves_per_uav**u (as UavRelayEnv).
+        self.num_uavs = self._core.num_uavs
+        self.moves_per_uav = self._core.moves_per_uav
         self.single_action_space = Discrete(self._core.num_actions)
         self.single_observation_space = Box(0.0, 1.0, (self._core.obs_size,), np.float32)
         self.observation_space = Box(0.0, 1.0, (self.num_envs, self._core.obs_size), np.float32)

@@ -41,6 +41,12 @@ struct UavState::Episode {
   std::vector<double> device_x_m, device_y_m;   // per device (layout.devices, as arrays)
   std::vector<int> cov_start;                   // CSR: devices within coverage of point p
   std::vector<int> cov_devices;                 //   (horizontal distance <= coverage_radius_m)
+  // The same list with what a slot reads of each covered device, packed in coverage order.
+  struct Covered {
+    double x_m, y_m;
+    int device, point;
+  };
+  std::vector<Covered> covered;
   // eq. (3) received power of the covered devices, per (point, UAV) in coverage order:
   // [cov_start[p] * U + u * n_p + k], n_p = cov_start[p + 1] - cov_start[p]. The powers of the
   // other pairs (interference, eq. 4) are computed when needed (UavGame::device_gain_w): the
@@ -307,23 +313,32 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     ep->device_x_m[i] = layout.devices[i].x_m;
     ep->device_y_m[i] = layout.devices[i].y_m;
   }
+  // Branch-free compaction: every device is written, the count advances for the covered ones.
   ep->cov_start.assign(P + 1, 0);
-  ep->cov_devices.clear();
+  ep->cov_devices.resize(static_cast<std::size_t>(P) * I + 1);
+  int* cov = ep->cov_devices.data();
+  const double* dev_x = ep->device_x_m.data();
+  const double* dev_y = ep->device_y_m.data();
+  int n_cov = 0;
   for (int p = 0; p < P; ++p) {
-    for (int i = 0; i < I; ++i)
-      if (ground_distance2_m2(p, ep->device_x_m[i], ep->device_y_m[i]) <= r2)
-        ep->cov_devices.push_back(i);
-    ep->cov_start[p + 1] = static_cast<int>(ep->cov_devices.size());
+    for (int i = 0; i < I; ++i) {
+      cov[n_cov] = i;
+      n_cov += ground_distance2_m2(p, dev_x[i], dev_y[i]) <= r2;
+    }
+    ep->cov_start[p + 1] = n_cov;
   }
-  ep->cov_gain_w.resize(ep->cov_devices.size() * U);
+  ep->cov_devices.resize(n_cov);
+  ep->covered.resize(n_cov);
+  ep->cov_gain_w.resize(static_cast<std::size_t>(n_cov) * U);
   for (int p = 0; p < P; ++p) {
     const int first = ep->cov_start[p], n_p = ep->cov_start[p + 1] - first;
-    for (int u = 0; u < U; ++u) {
-      double* packed = ep->cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
-      for (int k = 0; k < n_p; ++k) {
-        const int i = ep->cov_devices[first + k];
-        packed[k] = device_gain_w(u, p, ep->device_x_m[i], ep->device_y_m[i]);
-      }
+    for (int k = 0; k < n_p; ++k) {
+      const int i = cov[first + k];
+      ep->covered[first + k] = {dev_x[i], dev_y[i], i, ep->device_point[i]};
+      // The U altitudes share the distance (device_gain_w's arithmetic).
+      const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
+      double* packed = ep->cov_gain_w.data() + static_cast<std::size_t>(first) * U + k;
+      for (int u = 0; u < U; ++u) packed[u * n_p] = uplink_gain_w(u, ground_m);
     }
   }
   s.reset_from(std::move(ep));
@@ -348,8 +363,6 @@ UavState::UavState(const UavGame& game) : game_(&game) {
   served_capacity_ = max_devices;
   served_scratch_.assign(static_cast<size_t>(U) * max_devices, 0);
   served_count_.assign(U, 0);
-  best_power_w_.assign(max_devices, -1.0);
-  best_uav_.assign(max_devices, -1);
   dyn_.record.uav_points.assign(U, 0);
   dyn_.record.uav_propulsion_energy_j.assign(U, 0.0);
   dyn_.record.uav_backhaul_energy_j.assign(U, 0.0);
@@ -381,8 +394,6 @@ void UavState::reset_from(std::shared_ptr<const Episode> episode) {
   if (ep.num_devices > served_capacity_) {  // only for explicit layouts above the config's count
     served_capacity_ = ep.num_devices;
     served_scratch_.assign(static_cast<size_t>(U) * served_capacity_, 0);
-    best_power_w_.assign(served_capacity_, -1.0);
-    best_uav_.assign(served_capacity_, -1);
   }
   dyn_.buffer_bits.assign(ep.num_devices, 0.0);  // buffers start empty
   std::fill(dyn_.carried_bits.begin(), dyn_.carried_bits.end(), 0.0);
@@ -639,21 +650,29 @@ void UavState::uplink(SlotTotals& totals) {
   // power (= the interference-free SINR, the noise being common); ties to the lowest UAV index.
   // The rule of channel::associate_max_sinr, as a running maximum over the UAVs in index order
   // (strictly greater replaces, so a tie keeps the lower index), on the packed covered rows.
-  const int* cov_devices = ep.cov_devices.data();
-  double* best_w = best_power_w_.data();
-  int* best_uav = best_uav_.data();
+  // The running maximum per device lives in scratch of this thread, not of the state: every
+  // state stepped on the thread shares it (hot in cache when a VectorEnv steps many), and it
+  // is back to "no candidate" after every slot.
+  struct Candidate {
+    double power_w = -1.0;
+    int uav = -1;
+  };
+  thread_local std::vector<Candidate> best;
+  thread_local std::vector<double> sinr_scratch;
+  if (best.size() < static_cast<std::size_t>(ep.num_devices)) {
+    best.resize(ep.num_devices);
+    sinr_scratch.resize(ep.num_devices);
+  }
+  double* sinr_of = sinr_scratch.data();
+  const Episode::Covered* covered = ep.covered.data();
   for (int u = 0; u < U; ++u) {
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     const double* power_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
-    const int* devices = cov_devices + first;
     for (int k = 0; k < n_p; ++k) {
-      const int i = devices[k];
-      if (power_w[k] > best_w[i]) {
-        best_w[i] = power_w[k];
-        best_uav[i] = u;
-      }
+      Candidate& c = best[covered[first + k].device];
+      if (power_w[k] > c.power_w) c = {power_w[k], u};
     }
   }
   // served: positions in the UAV's coverage list, in device order (= subchannel order).
@@ -666,39 +685,41 @@ void UavState::uplink(SlotTotals& totals) {
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     int count = 0;
     for (int k = 0; k < n_p; ++k)
-      if (best_uav[cov_devices[first + k]] == u) served[u * stride + count++] = k;
+      if (best[covered[first + k].device].uav == u) served[u * stride + count++] = k;
     served_count_[u] = count;
   }
   for (int u = 0; u < U; ++u) {  // back to "no candidate" for the next slot
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
-    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) {
-      best_w[cov_devices[c]] = -1.0;
-      best_uav[cov_devices[c]] = -1;
-    }
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) best[covered[c].device] = {};
   }
   const double noise_w = g.uplink_noise_w_;
   const double threshold = g.sinr_threshold_linear_;
-  const double* dev_x = ep.device_x_m.data();
-  const double* dev_y = ep.device_y_m.data();
   for (int u = 0; u < U; ++u) {
     const int n_u = served_count_[u];
     if (n_u == 0) continue;
     const int p = dyn_.uav_point[u];
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     const double* own_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
-    double bits_u = 0.0;
+    // The SINRs first, free of data-dependent branches (their latencies overlap), then the
+    // bits.
     for (int k = 0; k < n_u; ++k) {
-      const int pos = served[u * stride + k];
-      const int i = cov_devices[first + pos];
       // eq. (4): interference from the devices on subchannel k at the other UAVs.
       double interference_w = 0.0;
       for (int v = 0; v < U; ++v) {
         if (v == u || k >= served_count_[v]) continue;
-        const int j = cov_devices[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
-        interference_w += g.device_gain_w(u, p, dev_x[j], dev_y[j]);
+        const Episode::Covered& other =
+            covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
+        interference_w += g.device_gain_w(u, p, other.x_m, other.y_m);
       }
-      const double sinr = own_w[pos] / (interference_w + noise_w);
+      sinr_of[k] = own_w[served[u * stride + k]] / (interference_w + noise_w);
+    }
+    double bits_u = 0.0;
+    for (int k = 0; k < n_u; ++k) {
+      const int pos = served[u * stride + k];
+      const Episode::Covered& dev = covered[first + pos];
+      const int i = dev.device;
+      const double sinr = sinr_of[k];
       if (!(sinr > threshold)) continue;  // eq. (5): no rate below gamma_th
       double bits = buf[i];
       // min(rate * slot_s, buffer); log2 only when the cheap lower bound does not settle it.
@@ -712,7 +733,7 @@ void UavState::uplink(SlotTotals& totals) {
       bits_u += bits;
       ++totals.successful;
       // Generate-at-will: a packet from the device's point, stamped with this slot.
-      dyn_.carried_stamp[u * P + ep.device_point[i]] = t;
+      dyn_.carried_stamp[u * P + dev.point] = t;
     }
     totals.served += n_u;
     r.uav_uplink_bits[u] = bits_u;
@@ -880,8 +901,6 @@ void UavState::copy_from(const State& other) {
   if (served_capacity_ < o->served_capacity_) {
     served_capacity_ = o->served_capacity_;
     served_scratch_.resize(o->served_scratch_.size());
-    best_power_w_.assign(served_capacity_, -1.0);
-    best_uav_.assign(served_capacity_, -1);
   }
 }
 

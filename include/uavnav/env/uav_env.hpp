@@ -282,9 +282,6 @@ class UavState final : public State {
   int served_capacity_ = 0;          // row length of served_scratch_
   std::vector<int> served_scratch_;  // [u * capacity + k]: device on subchannel k
   std::vector<int> served_count_;    // per UAV
-  // Association's running maximum per device (power, UAV); -1 between slots.
-  std::vector<double> best_power_w_;
-  std::vector<int> best_uav_;
 };
 
 }  // namespace uavnav::env
