@@ -2,8 +2,10 @@
 """Env steps/s through Python (README, docs/python.md), in one process, one thread:
 the C++ step loop alone, a NumPy implementation of the same slot (bench/numpy_env.py, checked
 against the C++ env first), the single env stepped from Python, and the vector env at 1, 64
-and 256 envs. Random valid joint actions everywhere (from Python: argmax of mask x uniform noise,
-in preallocated NumPy arrays). The paper's scenario (|P| = 14, 3 UAVs, 100 devices).
+and 256 envs. Uniform random valid joint actions everywhere. From Python they are drawn two
+ways: argmax of mask x uniform noise (125 draws per env step), and one uniform move per UAV
+among its legal ones (3 draws, as the NumPy loop draws them). The paper's scenario (|P| = 14,
+3 UAVs, 100 devices). Each row is its best of --repeats interleaved rounds.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py
 """
@@ -67,22 +69,31 @@ def vector_env_per_uav(num_envs, batches):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=200000, help="env steps per measurement")
+    ap.add_argument("--repeats", type=int, default=5,
+                    help="rounds; each row reports its best round (the least disturbed one)")
     args = ap.parse_args()
     n = args.steps
     numpy_env.check()  # the NumPy slot must give the C++ env's rewards before it is timed
-    cpp = _uavnav.cpp_steps_per_second("", [], 1, n)
-    numpy_rate = numpy_env.steps_per_second(max(1000, n // 100))
-    rows = [("C++ step loop (random valid actions)", cpp),
-            ("NumPy implementation, single env (bench/numpy_env.py)", numpy_rate),
-            ("single env from Python (UavRelayEnv.step)", single_env(n // 10))]
+    rows = [("C++ step loop (random valid actions)",
+             lambda: _uavnav.cpp_steps_per_second("", [], 1, n)),
+            ("NumPy implementation, single env (bench/numpy_env.py)",
+             lambda: numpy_env.steps_per_second(max(1000, n // 100))),
+            ("single env from Python (UavRelayEnv.step)", lambda: single_env(n // 10))]
     for envs in (1, 64, 256):
-        rows.append((f"VectorEnv, {envs} envs, 1 thread", vector_env(envs, max(1, n // envs))))
+        rows.append((f"VectorEnv, {envs} envs, 1 thread, argmax(mask x noise)",
+                     lambda envs=envs: vector_env(envs, max(1, n // envs))))
     for envs in (64, 256):
         rows.append((f"VectorEnv, {envs} envs, 1 thread, per-UAV moves",
-                     vector_env_per_uav(envs, max(1, n // envs))))
+                     lambda envs=envs: vector_env_per_uav(envs, max(1, n // envs))))
+    # Rounds interleave the rows, so a slow spell of the machine hits every row alike.
+    best = [0.0] * len(rows)
+    for _ in range(max(1, args.repeats)):
+        for k, (_, measure) in enumerate(rows):
+            best[k] = max(best[k], measure())
+    cpp, numpy_rate = best[0], best[1]
     print("| loop | env steps/s | vs the C++ loop | vs the NumPy loop |")
     print("|---|---|---|---|")
-    for name, rate in rows:
+    for (name, _), rate in zip(rows, best):
         print(f"| {name} | {rate:,.0f} | {rate / cpp:.2f} | {rate / numpy_rate:.0f}x |")
 
 

@@ -124,6 +124,20 @@ void UavGame::init_tables() {
   if (!(config_.mdp.aoi_ref_slots > 0.0)) throw ConfigError("mdp.aoi_ref_slots must be > 0");
   if (!(prop.battery_j > 0.0)) throw ConfigError("propulsion.battery_j must be > 0");
   observation_size_ = 3 * num_uavs_ + 4;
+  {  // the observation's parts an episode does not change: point positions, UAV altitudes
+    const auto clamp01 = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
+    const double inv_area = 1.0 / graph_.area_m;
+    const double h_max =
+        std::max(sc.uav_altitude_max_m,
+                 *std::max_element(graph_.uav_altitudes_m.begin(), graph_.uav_altitudes_m.end()));
+    static_observation_.clear();
+    for (int p = 0; p < num_points_; ++p) {
+      static_observation_.push_back(clamp01(graph_.points[p].x_m * inv_area));
+      static_observation_.push_back(clamp01(graph_.points[p].y_m * inv_area));
+    }
+    for (int u = 0; u < num_uavs_; ++u)
+      static_observation_.push_back(clamp01(graph_.uav_altitudes_m[u] / h_max));
+  }
   if (rich_observation_) observation_size_ += 2 * num_points_ + 2 * num_uavs_ + 1;
 
   loiter_speed_mps_ = energy::min_power_speed_mps(prop);
@@ -858,32 +872,35 @@ void UavState::observation(std::span<float> out) const {
     throw std::invalid_argument("observation: span size != observation_size()");
   const auto& sc = g.config_.scenario;
   const int U = g.num_uavs_, P = g.num_points_;
-  const double inv_area = 1.0 / g.graph_.area_m;
-  const double h_max =
-      std::max(sc.uav_altitude_max_m,
-               *std::max_element(g.graph_.uav_altitudes_m.begin(), g.graph_.uav_altitudes_m.end()));
   auto clamp01 = [](double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); };
+  const float* static_part = g.static_observation_.data();  // positions, altitudes, b
   int k = 0;
   for (int u = 0; u < U; ++u) {
-    const scenario::Point& pt = g.graph_.points[dyn_.uav_point[u]];
-    out[k++] = clamp01(pt.x_m * inv_area);
-    out[k++] = clamp01(pt.y_m * inv_area);
-    out[k++] = clamp01(g.graph_.uav_altitudes_m[u] / h_max);
+    const int p = dyn_.uav_point[u];
+    out[k++] = static_part[2 * p];
+    out[k++] = static_part[2 * p + 1];
+    out[k++] = static_part[2 * P + u];
   }
-  out[k++] = clamp01(g.graph_.points[kBsPoint].x_m * inv_area);
-  out[k++] = clamp01(g.graph_.points[kBsPoint].y_m * inv_area);
+  out[k++] = static_part[2 * kBsPoint];
+  out[k++] = static_part[2 * kBsPoint + 1];
   out[k++] = clamp01(dyn_.t > 0 ? dyn_.sum_nee / dyn_.t : 0.0);  // running normalised EE
   out[k++] = clamp01(dyn_.t > 0 ? dyn_.sum_aoi / dyn_.t : 0.0);  // running eq. (14), normalised
   if (g.rich_observation_) {
-    for (int p = 0; p < P; ++p) out[k++] = clamp01(normalised_aoi(p));
+    const Episode& ep = *dyn_.episode;
+    const double aoi_ref = g.config_.mdp.aoi_ref_slots;
+    for (int p = 0; p < P; ++p)  // normalised_aoi(p), inlined
+      out[k++] = ep.point_has_devices[p]
+                     ? clamp01(std::min(1.0, (dyn_.t - dyn_.delivered_stamp[p]) / aoi_ref))
+                     : 0.0f;
     for (int p = 0; p < P; ++p)
       out[k++] = dyn_.owner[p] < 0 ? 0.0f : clamp01((dyn_.owner[p] + 1.0) / U);
     for (int u = 0; u < U; ++u)
       out[k++] = clamp01(dyn_.battery_j[u] / g.config_.propulsion.battery_j);
-    const int n_dev_points = dyn_.episode->num_device_points;
+    const int n_dev_points = ep.num_device_points;
     for (int u = 0; u < U; ++u) {
       int held = 0;
-      for (int p = 0; p < P; ++p) held += dyn_.carried_stamp[u * P + p] >= 0;
+      const int* stamps = &dyn_.carried_stamp[u * P];
+      for (int p = 0; p < P; ++p) held += stamps[p] >= 0;
       out[k++] = n_dev_points > 0 ? clamp01(static_cast<double>(held) / n_dev_points) : 0.0f;
     }
     out[k++] = clamp01(static_cast<double>(dyn_.t) / sc.horizon_slots);

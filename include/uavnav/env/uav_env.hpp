@@ -161,12 +161,13 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
-  std::vector<int> point_num_moves_;      // per point: degree + 1 (staying is a move)
-  std::vector<int> move_target_;          // [point * moves_per_uav + move] -> point or -1
-  std::vector<int> move_speed_id_;        // same index -> speed class (0 = loiter)
-  std::vector<double> speed_class_mps_;   // speed of each class
-  std::vector<double> flight_energy_j_;   // [prev_class * num_classes + class]
-  std::vector<double> flight_speed_mps_;  // speed after that transition
+  std::vector<float> static_observation_;  // per point (x, y) / area, then per UAV h / h_max
+  std::vector<int> point_num_moves_;       // per point: degree + 1 (staying is a move)
+  std::vector<int> move_target_;           // [point * moves_per_uav + move] -> point or -1
+  std::vector<int> move_speed_id_;         // same index -> speed class (0 = loiter)
+  std::vector<double> speed_class_mps_;    // speed of each class
+  std::vector<double> flight_energy_j_;    // [prev_class * num_classes + class]
+  std::vector<double> flight_speed_mps_;   // speed after that transition
   double min_flight_energy_j_ = 0.0, max_flight_energy_j_ = 0.0;  // over flight_energy_j_
   std::vector<double> backhaul_capacity_bps_;                     // [point * num_uavs + u], eq. (7)
   double backhaul_tx_w_ = 0.0;                                    // backhaul.tx_power_dbm in W
