@@ -52,6 +52,7 @@ struct UavState::Episode {
   // other pairs (interference, eq. 4) are computed when needed (UavGame::device_gain_w): the
   // whole P x U x I table would cost more to fill at every reset than the slots read of it.
   std::vector<double> cov_gain_w;
+  bool devices_in_table = false;  // every device within the gain table's range of every point
 };
 
 namespace {
@@ -210,6 +211,33 @@ void UavGame::init_tables() {
     for (int k = 0; k < gain_table_size_; ++k)
       gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + k] = channel::received_power_w(
           up_tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], k * kGainStepM, up));
+  // An upper bound of the interference power at UAV u over point p of any device another UAV
+  // serves from point q: that device is within coverage_radius_m of q, so at least
+  // d(p, q) - coverage_radius_m from p, and the interpolated power there is at most
+  // 2 x the largest table node from two nodes before that distance on (the interpolation
+  // weights' absolute values sum to <= 1.625). Valid for devices inside the table's range.
+  {
+    std::vector<double> suffix_max(gain_table_size_ + 1, 0.0);
+    interference_bound_w_.assign(static_cast<size_t>(num_points_) * num_points_ * num_uavs_, 0.0);
+    for (int u = 0; u < num_uavs_; ++u) {
+      const double* row = &gain_table_w_[static_cast<size_t>(u) * gain_table_size_];
+      for (int k = gain_table_size_ - 1; k >= 0; --k)
+        suffix_max[k] = std::max(suffix_max[k + 1], row[k]);
+      for (int p = 0; p < num_points_; ++p)
+        for (int q = 0; q < num_points_; ++q) {
+          const double d_m = std::hypot(graph_.points[p].x_m - graph_.points[q].x_m,
+                                        graph_.points[p].y_m - graph_.points[q].y_m) -
+                             up.coverage_radius_m;
+          const int k0 = std::clamp(static_cast<int>(std::floor(d_m / kGainStepM)) - 2, 0,
+                                    gain_table_size_ - 1);
+          interference_bound_w_[(static_cast<size_t>(p) * num_points_ + q) * num_uavs_ + u] =
+              2.0 * suffix_max[k0];
+        }
+    }
+    // Devices in this box are within the table's range of every point (max_ground_m).
+    table_box_lo_m_ = -sc.device_spread_m;
+    table_box_hi_m_ = graph_.area_m + sc.device_spread_m;
+  }
   action_digit_.resize(static_cast<size_t>(num_actions_) * num_uavs_);
   for (int a = 0; a < num_actions_; ++a) {
     int rest = a;
@@ -321,6 +349,9 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
   for (int p = 0; p < P; ++p) ep->num_device_points += ep->point_has_devices[p];
   // Coverage (horizontal distance <= coverage_radius_m) and eq. (3) received powers.
   const double r2 = config_.uplink.coverage_radius_m * config_.uplink.coverage_radius_m;
+  const auto dev_x_in_box = [this](double c_m) {
+    return c_m >= table_box_lo_m_ && c_m <= table_box_hi_m_;
+  };
   ep->device_x_m.resize(I);
   ep->device_y_m.resize(I);
   for (int i = 0; i < I; ++i) {
@@ -328,6 +359,10 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     ep->device_y_m[i] = layout.devices[i].y_m;
   }
   // Branch-free compaction: every device is written, the count advances for the covered ones.
+  ep->devices_in_table = true;
+  for (int i = 0; i < I; ++i)
+    ep->devices_in_table &=
+        dev_x_in_box(layout.devices[i].x_m) && dev_x_in_box(layout.devices[i].y_m);
   ep->cov_start.assign(P + 1, 0);
   ep->cov_devices.resize(static_cast<std::size_t>(P) * I + 1);
   int* cov = ep->cov_devices.data();
@@ -717,8 +752,26 @@ void UavState::uplink(SlotTotals& totals) {
     const double* own_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     // The SINRs first, free of data-dependent branches (their latencies overlap), then the
     // bits.
+    const double* bound_w = &g.interference_bound_w_[static_cast<size_t>(p) * P * U + u];
     for (int k = 0; k < n_u; ++k) {
-      // eq. (4): interference from the devices on subchannel k at the other UAVs.
+      const double own_power_w = own_w[served[u * stride + k]];
+      // When an upper bound of the interference already gives a SINR above the threshold
+      // whose rate (its cheap lower bound) drains the buffer, the slot sends the whole buffer
+      // whatever the interference: the bits below are those of the exact SINR, which is only
+      // larger. Else, eq. (4): the interference from the devices on subchannel k at the other
+      // UAVs, exactly.
+      if (ep.devices_in_table) {
+        double bound_sum_w = 0.0;
+        for (int v = 0; v < U; ++v)
+          if (v != u && k < served_count_[v]) bound_sum_w += bound_w[dyn_.uav_point[v] * U];
+        const double sinr_floor = own_power_w / (bound_sum_w + noise_w);
+        const double bits = buf[covered[first + served[u * stride + k]].device];
+        if (sinr_floor > threshold && sinr_floor >= 1.0 &&
+            ep.bits_per_log2_unit * log2_1p_lower_bound(sinr_floor) >= bits) {
+          sinr_of[k] = sinr_floor;
+          continue;
+        }
+      }
       double interference_w = 0.0;
       for (int v = 0; v < U; ++v) {
         if (v == u || k >= served_count_[v]) continue;
@@ -726,7 +779,7 @@ void UavState::uplink(SlotTotals& totals) {
             covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
         interference_w += g.device_gain_w(u, p, other.x_m, other.y_m);
       }
-      sinr_of[k] = own_w[served[u * stride + k]] / (interference_w + noise_w);
+      sinr_of[k] = own_power_w / (interference_w + noise_w);
     }
     double bits_u = 0.0;
     for (int k = 0; k < n_u; ++k) {

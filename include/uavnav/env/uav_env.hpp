@@ -118,6 +118,12 @@ class UavGame final : public Game {
     const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
     return w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
   }
+  // Upper bound of device_gain_w(u, p, x, y) over the devices within coverage of point q
+  // (inside the area, give or take device_spread_m): what lets the uplink skip the exact
+  // interference when even the bound leaves a device's buffer drained.
+  double interference_bound_w(int p, int q, int u) const {
+    return interference_bound_w_[(static_cast<std::size_t>(p) * num_points_ + q) * num_uavs_ + u];
+  }
   // The same for a device at (x_m, y_m) and UAV u flying over trajectory point `point`.
   double device_gain_w(int u, int point, double x_m, double y_m) const {
     return uplink_gain_w(u, std::sqrt(ground_distance2_m2(point, x_m, y_m)));
@@ -161,6 +167,8 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
+  std::vector<double> interference_bound_w_;            // [(p * P + q) * U + u], see init_tables
+  double table_box_lo_m_ = 0.0, table_box_hi_m_ = 0.0;  // devices inside are in the table
   std::vector<float> static_observation_;  // per point (x, y) / area, then per UAV h / h_max
   std::vector<int> point_num_moves_;       // per point: degree + 1 (staying is a move)
   std::vector<int> move_target_;           // [point * moves_per_uav + move] -> point or -1
