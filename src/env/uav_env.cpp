@@ -138,6 +138,12 @@ void UavGame::init_tables() {
     }
     for (int u = 0; u < num_uavs_; ++u)
       static_observation_.push_back(clamp01(graph_.uav_altitudes_m[u] / h_max));
+    // The AoI of a point (eq. 13) is an age in slots, 0..horizon; the owner an index or -1.
+    observed_aoi_.resize(static_cast<size_t>(sc.horizon_slots) + 1);
+    for (int age = 0; age <= sc.horizon_slots; ++age)
+      observed_aoi_[age] = clamp01(std::min(1.0, age / config_.mdp.aoi_ref_slots));
+    observed_owner_.assign(1, 0.0f);
+    for (int u = 0; u < num_uavs_; ++u) observed_owner_.push_back(clamp01((u + 1.0) / num_uavs_));
   }
   if (rich_observation_) observation_size_ += 2 * num_points_ + 2 * num_uavs_ + 1;
 
@@ -471,10 +477,6 @@ void UavState::reset_from(std::shared_ptr<const Episode> episode) {
 
 double UavState::uav_speed_mps(int u) const {
   return game_->speed_class_mps_[dyn_.uav_speed_class[u]];
-}
-
-int UavState::num_moves(int u) const {
-  return uav_alive(u) ? game_->point_num_moves_[dyn_.uav_point[u]] : 1;
 }
 
 int UavState::num_devices() const { return dyn_.episode->num_devices; }
@@ -940,13 +942,11 @@ void UavState::observation(std::span<float> out) const {
   out[k++] = clamp01(dyn_.t > 0 ? dyn_.sum_aoi / dyn_.t : 0.0);  // running eq. (14), normalised
   if (g.rich_observation_) {
     const Episode& ep = *dyn_.episode;
-    const double aoi_ref = g.config_.mdp.aoi_ref_slots;
-    for (int p = 0; p < P; ++p)  // normalised_aoi(p), inlined
-      out[k++] = ep.point_has_devices[p]
-                     ? clamp01(std::min(1.0, (dyn_.t - dyn_.delivered_stamp[p]) / aoi_ref))
-                     : 0.0f;
+    // normalised_aoi(p) and the owner's share, looked up (the same floats: see init_tables).
+    const float* aoi_of_age = g.observed_aoi_.data();
     for (int p = 0; p < P; ++p)
-      out[k++] = dyn_.owner[p] < 0 ? 0.0f : clamp01((dyn_.owner[p] + 1.0) / U);
+      out[k++] = ep.point_has_devices[p] ? aoi_of_age[dyn_.t - dyn_.delivered_stamp[p]] : 0.0f;
+    for (int p = 0; p < P; ++p) out[k++] = g.observed_owner_[dyn_.owner[p] + 1];
     for (int u = 0; u < U; ++u)
       out[k++] = clamp01(dyn_.battery_j[u] / g.config_.propulsion.battery_j);
     const int n_dev_points = ep.num_device_points;

@@ -169,13 +169,16 @@ class UavGame final : public Game {
   // Per-scenario tables (see uav_env.cpp).
   std::vector<double> interference_bound_w_;            // [(p * P + q) * U + u], see init_tables
   double table_box_lo_m_ = 0.0, table_box_hi_m_ = 0.0;  // devices inside are in the table
-  std::vector<float> static_observation_;  // per point (x, y) / area, then per UAV h / h_max
-  std::vector<int> point_num_moves_;       // per point: degree + 1 (staying is a move)
-  std::vector<int> move_target_;           // [point * moves_per_uav + move] -> point or -1
-  std::vector<int> move_speed_id_;         // same index -> speed class (0 = loiter)
-  std::vector<double> speed_class_mps_;    // speed of each class
-  std::vector<double> flight_energy_j_;    // [prev_class * num_classes + class]
-  std::vector<double> flight_speed_mps_;   // speed after that transition
+  std::vector<float> static_observation_;
+  std::vector<float> observed_aoi_;       // [age in slots]: the rich observation's AoI entry
+  std::vector<float> observed_owner_;     // [owner + 1]: the rich observation's owner entry  // per
+                                          // point (x, y) / area, then per UAV h / h_max
+  std::vector<int> point_num_moves_;      // per point: degree + 1 (staying is a move)
+  std::vector<int> move_target_;          // [point * moves_per_uav + move] -> point or -1
+  std::vector<int> move_speed_id_;        // same index -> speed class (0 = loiter)
+  std::vector<double> speed_class_mps_;   // speed of each class
+  std::vector<double> flight_energy_j_;   // [prev_class * num_classes + class]
+  std::vector<double> flight_speed_mps_;  // speed after that transition
   double min_flight_energy_j_ = 0.0, max_flight_energy_j_ = 0.0;  // over flight_energy_j_
   std::vector<double> backhaul_capacity_bps_;                     // [point * num_uavs + u], eq. (7)
   double backhaul_tx_w_ = 0.0;                                    // backhaul.tx_power_dbm in W
@@ -215,7 +218,9 @@ class UavState final : public State {
   double battery_j(int u) const { return dyn_.battery_j[u]; }
   bool uav_alive(int u) const { return dyn_.battery_j[u] > 0.0; }
   // Legal moves of UAV u now: 0..degree(point), or only 0 when its battery is empty.
-  int num_moves(int u) const;
+  int num_moves(int u) const {
+    return uav_alive(u) ? game_->point_num_moves_[dyn_.uav_point[u]] : 1;
+  }
   // First UAV to be at point p this episode (start points count), or -1. For b: the first
   // UAV at b (b is shared; (15) never applies to it).
   int point_owner(int p) const { return dyn_.owner[p]; }
