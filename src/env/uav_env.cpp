@@ -313,7 +313,9 @@ void UavGame::reset(State& state, std::uint64_t episode_seed) const {
   auto* s = dynamic_cast<UavState*>(&state);
   if (s == nullptr || s->game_ != this)
     throw std::invalid_argument("UavGame::reset: state of another game");
-  reset(*s, scenario::draw_episode(graph_, config_, episode_seed));
+  thread_local scenario::EpisodeLayout layout;  // storage reused: no allocation per reset
+  scenario::draw_episode(graph_, config_, episode_seed, layout);
+  reset(*s, layout);
 }
 
 void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {

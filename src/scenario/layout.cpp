@@ -13,13 +13,19 @@ namespace uavnav::scenario {
 
 EpisodeLayout draw_episode(const TrajectoryGraph& graph, const Config& config,
                            std::uint64_t episode_seed) {
+  EpisodeLayout layout;
+  draw_episode(graph, config, episode_seed, layout);
+  return layout;
+}
+
+void draw_episode(const TrajectoryGraph& graph, const Config& config, std::uint64_t episode_seed,
+                  EpisodeLayout& layout) {
   const auto& sc = config.scenario;
   const int n_points = graph.num_points();
   const int n_uavs = graph.num_uavs();
   if (n_points < 2) throw ConfigError("scenario.num_points must be >= 2");
   if (n_uavs > n_points) throw ConfigError("scenario.num_uavs must not exceed scenario.num_points");
   Rng rng(episode_seed);
-  EpisodeLayout layout;
   int n_devices = sc.num_devices;
   if (sc.num_devices_max > sc.num_devices)
     n_devices += static_cast<int>(
@@ -41,15 +47,15 @@ EpisodeLayout draw_episode(const TrajectoryGraph& graph, const Config& config,
       if (inside || attempt >= 1000) break;
     }
   }
-  // Distinct start points (b allowed): partial Fisher-Yates shuffle.
-  std::vector<int> order(n_points);
+  // Distinct start points (b allowed): partial Fisher-Yates shuffle, in place.
+  std::vector<int>& order = layout.uav_start_points;
+  order.resize(n_points);
   std::iota(order.begin(), order.end(), 0);
   for (int u = 0; u < n_uavs; ++u) {
     const int k = u + static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(n_points - u)));
     std::swap(order[u], order[k]);
   }
-  layout.uav_start_points.assign(order.begin(), order.begin() + n_uavs);
-  return layout;
+  order.resize(n_uavs);
 }
 
 std::string scenario_json(const TrajectoryGraph& graph, const EpisodeLayout& layout,

@@ -80,6 +80,9 @@ struct EpisodeLayout {
 // in [num_devices, num_devices_max] when num_devices_max > 0.
 EpisodeLayout draw_episode(const TrajectoryGraph& graph, const Config& config,
                            std::uint64_t episode_seed);
+// The same into `layout`, reusing its storage (a reset per episode allocates nothing).
+void draw_episode(const TrajectoryGraph& graph, const Config& config, std::uint64_t episode_seed,
+                  EpisodeLayout& layout);
 
 // JSON of a scenario (graph + one layout) for `uavnav scenario --json`; deterministic text.
 std::string scenario_json(const TrajectoryGraph& graph, const EpisodeLayout& layout,
