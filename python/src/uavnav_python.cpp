@@ -409,7 +409,7 @@ class VectorEnv {
             r[i] = 0.0;
             te[i] = false;
           } else {
-            r[i] = s.state->apply_action(static_cast<int>(a[i]));
+            r[i] = s.state->apply_legal_action(static_cast<int>(a[i]));  // checked above
             te[i] = s.state->is_terminal();
             s.needs_reset = te[i];
           }

@@ -625,6 +625,10 @@ double UavState::apply_action(int joint_action) {
     throw std::invalid_argument(dyn_.terminal ? "apply_action: terminal state"
                                               : "apply_action: illegal joint action " +
                                                     std::to_string(joint_action));
+  return apply_legal_action(joint_action);
+}
+
+double UavState::apply_legal_action(int joint_action) {
   ++dyn_.t;
   dyn_.record.slot = dyn_.t;
   SlotTotals totals;

@@ -204,6 +204,9 @@ class UavState final : public State {
   void legal_actions_mask(std::span<std::uint8_t> mask) const override;
   bool is_legal(int joint_action) const override;
   double apply_action(int joint_action) override;
+  // apply_action without its check, for a caller that has checked is_legal(joint_action)
+  // itself (VectorEnv validates a whole batch before stepping any).
+  double apply_legal_action(int joint_action);
   bool is_terminal() const override { return dyn_.terminal; }
   int time_slot() const override { return dyn_.t; }
   void observation(std::span<float> out) const override;
