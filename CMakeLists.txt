@@ -74,6 +74,16 @@ target_link_libraries(uavnav_energy PUBLIC uavnav_core)
 uavnav_layer(scenario)
 target_link_libraries(uavnav_scenario PUBLIC uavnav_core)
 uavnav_layer(env)
+# The episode gain table's kernels (src/env/simd/gain_table.hpp) give the same bits at every
+# level: no fused multiply-add in them nor in the step; the AVX-512F one runs only on such CPUs.
+set(uavnav_env_dir ${PROJECT_SOURCE_DIR}/src/env)
+set_source_files_properties(${uavnav_env_dir}/uav_env.cpp
+                            ${uavnav_env_dir}/simd/gain_table_scalar.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  set_source_files_properties(${uavnav_env_dir}/simd/gain_table_avx512.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;-mavx512f")
+endif()
 target_link_libraries(uavnav_env PUBLIC uavnav_scenario PRIVATE uavnav_channel uavnav_energy)
 
 uavnav_layer(rl)

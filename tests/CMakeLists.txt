@@ -6,7 +6,8 @@ file(GLOB_RECURSE UAVNAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 list(FILTER UAVNAV_TEST_SOURCES EXCLUDE REGEX "/long/")
 add_executable(uavnav_tests ${UAVNAV_TEST_SOURCES})
 target_link_libraries(uavnav_tests PRIVATE uavnav_lib GTest::gtest_main)
-target_include_directories(uavnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(uavnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/src)  # private kernel headers (env/simd)
 target_compile_definitions(uavnav_tests PRIVATE
   UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>"
   UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -11,11 +11,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "env/simd/gain_table.hpp"
 #include "uavnav/channel/air_to_ground.hpp"
 #include "uavnav/channel/backhaul.hpp"
 #include "uavnav/channel/units.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/core/simd_level.hpp"
 #include "uavnav/energy/propulsion.hpp"
 #include "uavnav/env/config_rules.hpp"
 
@@ -47,12 +49,12 @@ struct UavState::Episode {
     int device, point;
   };
   std::vector<Covered> covered;
-  // eq. (3) received power of the covered devices, per (point, UAV) in coverage order:
-  // [cov_start[p] * U + u * n_p + k], n_p = cov_start[p + 1] - cov_start[p]. The powers of the
-  // other pairs (interference, eq. 4) are computed when needed (UavGame::device_gain_w): the
-  // whole P x U x I table would cost more to fill at every reset than the slots read of it.
+  // eq. (3) received power of every device at every UAV over every point, [(p * U + u) * I + i]
+  // (interference, eq. 4, comes from any device another UAV serves, at any distance), and the
+  // same for the covered devices, packed per (point, UAV) in coverage order for association:
+  // [cov_start[p] * U + u * n_p + k], n_p = cov_start[p + 1] - cov_start[p].
+  std::vector<double> gain_w;
   std::vector<double> cov_gain_w;
-  bool devices_in_table = false;  // every device within the gain table's range of every point
 };
 
 namespace {
@@ -217,33 +219,7 @@ void UavGame::init_tables() {
     for (int k = 0; k < gain_table_size_; ++k)
       gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + k] = channel::received_power_w(
           up_tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], k * kGainStepM, up));
-  // An upper bound of the interference power at UAV u over point p of any device another UAV
-  // serves from point q: that device is within coverage_radius_m of q, so at least
-  // d(p, q) - coverage_radius_m from p, and the interpolated power there is at most
-  // 2 x the largest table node from two nodes before that distance on (the interpolation
-  // weights' absolute values sum to <= 1.625). Valid for devices inside the table's range.
-  {
-    std::vector<double> suffix_max(gain_table_size_ + 1, 0.0);
-    interference_bound_w_.assign(static_cast<size_t>(num_points_) * num_points_ * num_uavs_, 0.0);
-    for (int u = 0; u < num_uavs_; ++u) {
-      const double* row = &gain_table_w_[static_cast<size_t>(u) * gain_table_size_];
-      for (int k = gain_table_size_ - 1; k >= 0; --k)
-        suffix_max[k] = std::max(suffix_max[k + 1], row[k]);
-      for (int p = 0; p < num_points_; ++p)
-        for (int q = 0; q < num_points_; ++q) {
-          const double d_m = std::hypot(graph_.points[p].x_m - graph_.points[q].x_m,
-                                        graph_.points[p].y_m - graph_.points[q].y_m) -
-                             up.coverage_radius_m;
-          const int k0 = std::clamp(static_cast<int>(std::floor(d_m / kGainStepM)) - 2, 0,
-                                    gain_table_size_ - 1);
-          interference_bound_w_[(static_cast<size_t>(p) * num_points_ + q) * num_uavs_ + u] =
-              2.0 * suffix_max[k0];
-        }
-    }
-    // Devices in this box are within the table's range of every point (max_ground_m).
-    table_box_lo_m_ = -sc.device_spread_m;
-    table_box_hi_m_ = graph_.area_m + sc.device_spread_m;
-  }
+  fill_gains_avx512_ = selected_simd_level() == SimdLevel::kAvx512;
   action_digit_.resize(static_cast<size_t>(num_actions_) * num_uavs_);
   for (int a = 0; a < num_actions_; ++a) {
     int rest = a;
@@ -252,6 +228,21 @@ void UavGame::init_tables() {
       rest /= moves_per_uav_;
     }
   }
+}
+
+double UavGame::uplink_gain_w(int u, double ground_m) const {
+  double gain_w;
+  if (simd::interpolate_gain(gain_table_w_.data() + static_cast<std::size_t>(u) * gain_table_size_,
+                             gain_table_size_, ground_m, &gain_w))
+    return gain_w;
+  return exact_uplink_gain_w(u, ground_m);
+}
+
+simd::FillGainsFn UavGame::fill_gains_fn() const {
+#if defined(__x86_64__)
+  if (fill_gains_avx512_) return simd::fill_gains_avx512;
+#endif
+  return simd::fill_gains_scalar;
 }
 
 double UavGame::exact_uplink_gain_w(int u, double ground_m) const {
@@ -357,9 +348,6 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
   for (int p = 0; p < P; ++p) ep->num_device_points += ep->point_has_devices[p];
   // Coverage (horizontal distance <= coverage_radius_m) and eq. (3) received powers.
   const double r2 = config_.uplink.coverage_radius_m * config_.uplink.coverage_radius_m;
-  const auto dev_x_in_box = [this](double c_m) {
-    return c_m >= table_box_lo_m_ && c_m <= table_box_hi_m_;
-  };
   ep->device_x_m.resize(I);
   ep->device_y_m.resize(I);
   for (int i = 0; i < I; ++i) {
@@ -367,10 +355,6 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     ep->device_y_m[i] = layout.devices[i].y_m;
   }
   // Branch-free compaction: every device is written, the count advances for the covered ones.
-  ep->devices_in_table = true;
-  for (int i = 0; i < I; ++i)
-    ep->devices_in_table &=
-        dev_x_in_box(layout.devices[i].x_m) && dev_x_in_box(layout.devices[i].y_m);
   ep->cov_start.assign(P + 1, 0);
   ep->cov_devices.resize(static_cast<std::size_t>(P) * I + 1);
   int* cov = ep->cov_devices.data();
@@ -385,6 +369,19 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     ep->cov_start[p + 1] = n_cov;
   }
   ep->cov_devices.resize(n_cov);
+  // The table (the vector kernel where the CPU has one; the same bits), then the packed rows.
+  ep->gain_w.resize(static_cast<std::size_t>(P) * U * I);
+  const simd::GainTable table{gain_table_w_.data(), gain_table_size_, U};
+  const simd::FillGainsFn fill = fill_gains_fn();
+  for (int p = 0; p < P; ++p) {
+    double* rows = ep->gain_w.data() + static_cast<std::size_t>(p) * U * I;
+    const double px = graph_.points[p].x_m, py = graph_.points[p].y_m;
+    if (!fill(table, px, py, dev_x, dev_y, I, rows, static_cast<std::size_t>(I)))
+      for (int i = 0; i < I; ++i) {  // a device beyond the table (explicit layouts only)
+        const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
+        for (int u = 0; u < U; ++u) rows[u * I + i] = uplink_gain_w(u, ground_m);
+      }
+  }
   ep->covered.resize(n_cov);
   ep->cov_gain_w.resize(static_cast<std::size_t>(n_cov) * U);
   for (int p = 0; p < P; ++p) {
@@ -392,10 +389,9 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     for (int k = 0; k < n_p; ++k) {
       const int i = cov[first + k];
       ep->covered[first + k] = {dev_x[i], dev_y[i], i, ep->device_point[i]};
-      // The U altitudes share the distance (device_gain_w's arithmetic).
-      const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
-      double* packed = ep->cov_gain_w.data() + static_cast<std::size_t>(first) * U + k;
-      for (int u = 0; u < U; ++u) packed[u * n_p] = uplink_gain_w(u, ground_m);
+      for (int u = 0; u < U; ++u)
+        ep->cov_gain_w[static_cast<std::size_t>(first) * U + u * n_p + k] =
+            ep->gain_w[(static_cast<std::size_t>(p) * U + u) * I + i];
     }
   }
   s.reset_from(std::move(ep));
@@ -490,18 +486,7 @@ std::span<const int> UavState::devices_in_coverage(int p) const {
                static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
 }
 
-std::vector<double> UavState::episode_gain_w() const {
-  const UavGame& g = *game_;
-  const Episode& ep = *dyn_.episode;
-  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
-  std::vector<double> gain(static_cast<size_t>(P) * U * I);
-  for (int p = 0; p < P; ++p)
-    for (int u = 0; u < U; ++u)
-      for (int i = 0; i < I; ++i)
-        gain[static_cast<size_t>(p * U + u) * I + i] =
-            g.device_gain_w(u, p, ep.device_x_m[i], ep.device_y_m[i]);
-  return gain;
-}
+std::span<const double> UavState::episode_gain_w() const { return dyn_.episode->gain_w; }
 
 std::vector<std::uint8_t> UavState::episode_in_coverage() const {
   const Episode& ep = *dyn_.episode;
@@ -760,34 +745,16 @@ void UavState::uplink(SlotTotals& totals) {
     const double* own_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     // The SINRs first, free of data-dependent branches (their latencies overlap), then the
     // bits.
-    const double* bound_w = &g.interference_bound_w_[static_cast<size_t>(p) * P * U + u];
+    const double* gu = ep.gain_w.data() + static_cast<size_t>(p * U + u) * ep.num_devices;
     for (int k = 0; k < n_u; ++k) {
-      const double own_power_w = own_w[served[u * stride + k]];
-      // When an upper bound of the interference already gives a SINR above the threshold
-      // whose rate (its cheap lower bound) drains the buffer, the slot sends the whole buffer
-      // whatever the interference: the bits below are those of the exact SINR, which is only
-      // larger. Else, eq. (4): the interference from the devices on subchannel k at the other
-      // UAVs, exactly.
-      if (ep.devices_in_table) {
-        double bound_sum_w = 0.0;
-        for (int v = 0; v < U; ++v)
-          if (v != u && k < served_count_[v]) bound_sum_w += bound_w[dyn_.uav_point[v] * U];
-        const double sinr_floor = own_power_w / (bound_sum_w + noise_w);
-        const double bits = buf[covered[first + served[u * stride + k]].device];
-        if (sinr_floor > threshold && sinr_floor >= 1.0 &&
-            ep.bits_per_log2_unit * log2_1p_lower_bound(sinr_floor) >= bits) {
-          sinr_of[k] = sinr_floor;
-          continue;
-        }
-      }
+      // eq. (4): interference from the devices on subchannel k at the other UAVs.
       double interference_w = 0.0;
       for (int v = 0; v < U; ++v) {
         if (v == u || k >= served_count_[v]) continue;
-        const Episode::Covered& other =
-            covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
-        interference_w += g.device_gain_w(u, p, other.x_m, other.y_m);
+        interference_w +=
+            gu[covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]].device];
       }
-      sinr_of[k] = own_power_w / (interference_w + noise_w);
+      sinr_of[k] = own_w[served[u * stride + k]] / (interference_w + noise_w);
     }
     double bits_u = 0.0;
     for (int k = 0; k < n_u; ++k) {

@@ -504,32 +504,5 @@ TEST(UavEnvTest, GainTableMatchesTheChannelModel) {
   EXPECT_NEAR(game.uplink_gain_w(0, 9000.0) / far, 1.0, 1e-12);
 }
 
-TEST(UavEnvTest, InterferenceBoundHoldsForEveryCoveredDevice) {
-  // The uplink skips the exact interference when its bound already drains a buffer: the bound
-  // must hold for every device a UAV at q can serve, seen from every point p. It must also
-  // bind: far pairs get a bound well below the strongest power.
-  for (const double altitude_min_m : {60.0, 100.0}) {
-    Config c;
-    c.scenario.uav_altitude_min_m = altitude_min_m;
-    const UavGame game(c, 5);
-    const int P = game.num_points(), U = game.num_uavs();
-    int tight = 0;
-    for (std::uint64_t e = 0; e < 5; ++e) {
-      const auto s = game.new_state(e);
-      for (int q = 0; q < P; ++q)
-        for (const int i : s->devices_in_coverage(q))
-          for (int p = 0; p < P; ++p)
-            for (int u = 0; u < U; ++u) {
-              const auto& d = s->layout().devices[i];
-              const double gain_w = game.device_gain_w(u, p, d.x_m, d.y_m);
-              ASSERT_LE(gain_w, game.interference_bound_w(p, q, u))
-                  << "p " << p << " q " << q << " u " << u << " device " << i;
-              tight += game.interference_bound_w(p, q, u) < 0.01 * game.uplink_gain_w(u, 0.0);
-            }
-    }
-    EXPECT_GT(tight, 0);
-  }
-}
-
 }  // namespace
 }  // namespace uavnav::env

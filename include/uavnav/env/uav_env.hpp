@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -23,6 +24,12 @@
 #include "uavnav/scenario/scenario.hpp"
 
 namespace uavnav::env {
+
+namespace simd {
+struct GainTable;  // src/env/simd/gain_table.hpp
+using FillGainsFn = bool (*)(const GainTable&, double, double, const double*, const double*, int,
+                             double*, std::size_t);
+}  // namespace simd
 
 // What one apply_action did. Per-UAV vectors have num_uavs entries, per-point vectors
 // num_points entries. Valid after the first apply_action of an episode (slot >= 1).
@@ -99,31 +106,7 @@ class UavGame final : public Game {
   // eqs. (1)-(3): received power (W) at UAV u of a device ground_m away horizontally, from
   // the per-scenario table (cubic interpolation on a 0.5 m grid, relative error < 1e-8;
   // exact channel:: evaluation beyond the table). What the environment uses.
-  // Inline: the uplink's interference (eq. 4) calls it for every interfering device.
-  double uplink_gain_w(int u, double ground_m) const {
-    const double x = ground_m * (1.0 / kGainStepM);
-    if (!(x < gain_table_size_)) return exact_uplink_gain_w(u, ground_m);  // also NaN
-    const int k = static_cast<int>(x);
-    double t = x - k;
-    int b = k - 1;  // nodes b..b+3 at t = -1, 0, 1, 2 (one-sided at the origin, where the
-    if (b < 0) {    // elevation angle has a kink as a function of the signed distance)
-      b = 0;
-      t -= 1.0;
-    }
-    if (!(ground_m >= 0.0) || b + 3 >= gain_table_size_) return exact_uplink_gain_w(u, ground_m);
-    const double* g = &gain_table_w_[static_cast<std::size_t>(u) * gain_table_size_ + b];
-    // Cubic Lagrange interpolation on the uniform grid.
-    const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
-    const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
-    const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
-    return w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
-  }
-  // Upper bound of device_gain_w(u, p, x, y) over the devices within coverage of point q
-  // (inside the area, give or take device_spread_m): what lets the uplink skip the exact
-  // interference when even the bound leaves a device's buffer drained.
-  double interference_bound_w(int p, int q, int u) const {
-    return interference_bound_w_[(static_cast<std::size_t>(p) * num_points_ + q) * num_uavs_ + u];
-  }
+  double uplink_gain_w(int u, double ground_m) const;
   // The same for a device at (x_m, y_m) and UAV u flying over trajectory point `point`.
   double device_gain_w(int u, int point, double x_m, double y_m) const {
     return uplink_gain_w(u, std::sqrt(ground_distance2_m2(point, x_m, y_m)));
@@ -155,6 +138,7 @@ class UavGame final : public Game {
   friend class UavState;
   void init_tables();
   double exact_uplink_gain_w(int u, double ground_m) const;  // channel:: model, no table
+  simd::FillGainsFn fill_gains_fn() const;
 
   Config config_;
   scenario::TrajectoryGraph graph_;
@@ -167,8 +151,7 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
-  std::vector<double> interference_bound_w_;            // [(p * P + q) * U + u], see init_tables
-  double table_box_lo_m_ = 0.0, table_box_hi_m_ = 0.0;  // devices inside are in the table
+  bool fill_gains_avx512_ = false;  // the episode gain table's kernel (src/env/simd/)
   std::vector<float> static_observation_;
   std::vector<float> observed_aoi_;       // [age in slots]: the rich observation's AoI entry
   std::vector<float> observed_owner_;     // [owner + 1]: the rich observation's owner entry  // per
@@ -242,9 +225,10 @@ class UavState final : public State {
   std::span<const int> devices_in_coverage(int p) const;
   // The EE that normalises this episode's reward (eq. 19), bit/J.
   double ee_ref_bit_per_j() const;
-  // This episode's uplink tables, for reference implementations (computed on each call):
-  // received power [(p * U + u) * I + i] (eq. 3), coverage [p * I + i], each device's point.
-  std::vector<double> episode_gain_w() const;
+  // This episode's uplink tables, read-only (reference implementations): received power
+  // [(p * U + u) * I + i] (eq. 3), coverage [p * I + i] (computed on each call), each device's
+  // point.
+  std::span<const double> episode_gain_w() const;
   std::vector<std::uint8_t> episode_in_coverage() const;
   std::span<const int> episode_device_point() const;
   double carried_bits(int u) const { return dyn_.carried_bits[u]; }

@@ -11,27 +11,23 @@
 // Each kernel is one template over an instruction-set traits struct (src/rl/simd/kernels.hpp),
 // compiled once per instruction set; dispatch is a table of function pointers, looked up once.
 // The environment variable UAVNAV_SIMD (scalar, sse2, avx, avx512f) narrows the level the
-// library picks, for debugging and for checking the bits on one machine.
+// library picks (core/simd_level.hpp).
 #pragma once
 
 #include <cstddef>
 #include <span>
 
+#include "uavnav/core/simd_level.hpp"
+
 namespace uavnav::rl::detail {
 
-enum class SimdLevel { kScalar, kSse2, kAvx, kAvx512 };
-
-// The widest level this CPU and build can run; computed once.
-SimdLevel best_simd_level();
-// The level the library runs: UAVNAV_SIMD when it is set, else best_simd_level(); read once.
-// An unknown name, or a level this CPU cannot run, throws ConfigError naming UAVNAV_SIMD.
-SimdLevel selected_simd_level();
-// The parse behind selected_simd_level, for its tests: `value` is UAVNAV_SIMD's text (null:
-// unset).
-SimdLevel simd_level_from(const char* value);
-// Levels this CPU and build can run, narrowest first (always starts with kScalar).
-std::span<const SimdLevel> supported_simd_levels();
-const char* simd_level_name(SimdLevel level);
+// The levels live in core (the environment's gain table uses them too).
+using uavnav::best_simd_level;
+using uavnav::selected_simd_level;
+using uavnav::simd_level_from;
+using uavnav::simd_level_name;
+using uavnav::SimdLevel;
+using uavnav::supported_simd_levels;
 
 struct AdamCoefficients {
   float beta1;                      // b1
