@@ -116,8 +116,9 @@ py::dict metrics_dict(const env::EpisodeMetrics& m) {
 class Scenario {
  public:
   Scenario(const std::string& config_path, const std::vector<std::string>& overrides,
-           std::uint64_t seed, const std::string& obs_mode)
-      : game_(std::make_shared<env::UavGame>(make_config(config_path, overrides), seed)),
+           std::uint64_t seed, const std::string& obs_mode,
+           env::GainStorage storage = env::GainStorage::kTable)
+      : game_(std::make_shared<env::UavGame>(make_config(config_path, overrides), seed, storage)),
         seed_(seed),
         mode_(parse_obs_mode(obs_mode)) {
     obs_size_ = mode_ == ObsMode::kAgent
@@ -337,7 +338,8 @@ class VectorEnv {
   VectorEnv(int num_envs, const std::string& config_path, const std::vector<std::string>& overrides,
             std::uint64_t seed, int num_threads, const std::string& obs_mode,
             const std::string& mask)
-      : scenario_(config_path, overrides, seed, obs_mode),
+      // Many envs stepped in turn: small episodes with fast resets (the same numbers).
+      : scenario_(config_path, overrides, seed, obs_mode, env::GainStorage::kOnDemand),
         mask_(parse_mask_kind(mask)),
         pool_(num_threads) {
     if (num_envs < 1 || num_envs > 1000000)

@@ -53,8 +53,9 @@ struct UavState::Episode {
   // (interference, eq. 4, comes from any device another UAV serves, at any distance), and the
   // same for the covered devices, packed per (point, UAV) in coverage order for association:
   // [cov_start[p] * U + u * n_p + k], n_p = cov_start[p + 1] - cov_start[p].
-  std::vector<double> gain_w;
+  std::vector<double> gain_w;  // empty under GainStorage::kOnDemand
   std::vector<double> cov_gain_w;
+  bool devices_in_table = false;  // kOnDemand: every device inside the table's box
 };
 
 namespace {
@@ -92,12 +93,12 @@ void check_explicit_graph(const scenario::TrajectoryGraph& g, const Config& conf
 // ---------------------------------------------------------------------------------------------
 // UavGame
 
-UavGame::UavGame(const Config& config, std::uint64_t run_seed)
-    : UavGame(config, scenario::generate_graph(config, scenario::graph_seed_of(config, run_seed))) {
-}
+UavGame::UavGame(const Config& config, std::uint64_t run_seed, GainStorage storage)
+    : UavGame(config, scenario::generate_graph(config, scenario::graph_seed_of(config, run_seed)),
+              storage) {}
 
-UavGame::UavGame(const Config& config, scenario::TrajectoryGraph graph)
-    : config_(config), graph_(std::move(graph)) {
+UavGame::UavGame(const Config& config, scenario::TrajectoryGraph graph, GainStorage storage)
+    : config_(config), graph_(std::move(graph)), gain_storage_(storage) {
   check_explicit_graph(graph_, config_);
   init_tables();
 }
@@ -219,6 +220,33 @@ void UavGame::init_tables() {
     for (int k = 0; k < gain_table_size_; ++k)
       gain_table_w_[static_cast<size_t>(u) * gain_table_size_ + k] = channel::received_power_w(
           up_tx_w, channel::mean_path_loss_db(graph_.uav_altitudes_m[u], k * kGainStepM, up));
+  // An upper bound of the interference power at UAV u over point p of any device another UAV
+  // serves from point q: that device is within coverage_radius_m of q, so at least
+  // d(p, q) - coverage_radius_m from p, and the interpolated power there is at most
+  // 2 x the largest table node from two nodes before that distance on (the interpolation
+  // weights' absolute values sum to <= 1.625). Valid for devices inside the table's range.
+  {
+    std::vector<double> suffix_max(gain_table_size_ + 1, 0.0);
+    interference_bound_w_.assign(static_cast<size_t>(num_points_) * num_points_ * num_uavs_, 0.0);
+    for (int u = 0; u < num_uavs_; ++u) {
+      const double* row = &gain_table_w_[static_cast<size_t>(u) * gain_table_size_];
+      for (int k = gain_table_size_ - 1; k >= 0; --k)
+        suffix_max[k] = std::max(suffix_max[k + 1], row[k]);
+      for (int p = 0; p < num_points_; ++p)
+        for (int q = 0; q < num_points_; ++q) {
+          const double d_m = std::hypot(graph_.points[p].x_m - graph_.points[q].x_m,
+                                        graph_.points[p].y_m - graph_.points[q].y_m) -
+                             up.coverage_radius_m;
+          const int k0 = std::clamp(static_cast<int>(std::floor(d_m / kGainStepM)) - 2, 0,
+                                    gain_table_size_ - 1);
+          interference_bound_w_[(static_cast<size_t>(p) * num_points_ + q) * num_uavs_ + u] =
+              2.0 * suffix_max[k0];
+        }
+    }
+    // Devices in this box are within the table's range of every point (max_ground_m).
+    table_box_lo_m_ = -sc.device_spread_m;
+    table_box_hi_m_ = graph_.area_m + sc.device_spread_m;
+  }
   fill_gains_avx512_ = selected_simd_level() == SimdLevel::kAvx512;
   action_digit_.resize(static_cast<size_t>(num_actions_) * num_uavs_);
   for (int a = 0; a < num_actions_; ++a) {
@@ -369,29 +397,43 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
     ep->cov_start[p + 1] = n_cov;
   }
   ep->cov_devices.resize(n_cov);
-  // The table (the vector kernel where the CPU has one; the same bits), then the packed rows.
-  ep->gain_w.resize(static_cast<std::size_t>(P) * U * I);
-  const simd::GainTable table{gain_table_w_.data(), gain_table_size_, U};
-  const simd::FillGainsFn fill = fill_gains_fn();
-  for (int p = 0; p < P; ++p) {
-    double* rows = ep->gain_w.data() + static_cast<std::size_t>(p) * U * I;
-    const double px = graph_.points[p].x_m, py = graph_.points[p].y_m;
-    if (!fill(table, px, py, dev_x, dev_y, I, rows, static_cast<std::size_t>(I)))
-      for (int i = 0; i < I; ++i) {  // a device beyond the table (explicit layouts only)
-        const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
-        for (int u = 0; u < U; ++u) rows[u * I + i] = uplink_gain_w(u, ground_m);
-      }
-  }
+  // kTable: the whole table (the vector kernel where the CPU has one; the same bits), then the
+  // packed rows from it. kOnDemand: the packed rows alone, with the same arithmetic.
   ep->covered.resize(n_cov);
   ep->cov_gain_w.resize(static_cast<std::size_t>(n_cov) * U);
+  if (gain_storage_ == GainStorage::kTable) {
+    ep->gain_w.resize(static_cast<std::size_t>(P) * U * I);
+    const simd::GainTable table{gain_table_w_.data(), gain_table_size_, U};
+    const simd::FillGainsFn fill = fill_gains_fn();
+    for (int p = 0; p < P; ++p) {
+      double* rows = ep->gain_w.data() + static_cast<std::size_t>(p) * U * I;
+      const double px = graph_.points[p].x_m, py = graph_.points[p].y_m;
+      if (!fill(table, px, py, dev_x, dev_y, I, rows, static_cast<std::size_t>(I)))
+        for (int i = 0; i < I; ++i) {  // a device beyond the table (explicit layouts only)
+          const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
+          for (int u = 0; u < U; ++u) rows[u * I + i] = uplink_gain_w(u, ground_m);
+        }
+    }
+  } else {
+    ep->gain_w.clear();
+    ep->devices_in_table = true;  // what the interference bound needs (init_tables)
+    for (int i = 0; i < I; ++i)
+      ep->devices_in_table &= dev_x[i] >= table_box_lo_m_ && dev_x[i] <= table_box_hi_m_ &&
+                              dev_y[i] >= table_box_lo_m_ && dev_y[i] <= table_box_hi_m_;
+  }
   for (int p = 0; p < P; ++p) {
     const int first = ep->cov_start[p], n_p = ep->cov_start[p + 1] - first;
     for (int k = 0; k < n_p; ++k) {
       const int i = cov[first + k];
       ep->covered[first + k] = {dev_x[i], dev_y[i], i, ep->device_point[i]};
-      for (int u = 0; u < U; ++u)
-        ep->cov_gain_w[static_cast<std::size_t>(first) * U + u * n_p + k] =
-            ep->gain_w[(static_cast<std::size_t>(p) * U + u) * I + i];
+      double* packed = ep->cov_gain_w.data() + static_cast<std::size_t>(first) * U + k;
+      if (!ep->gain_w.empty()) {
+        for (int u = 0; u < U; ++u)
+          packed[u * n_p] = ep->gain_w[(static_cast<std::size_t>(p) * U + u) * I + i];
+      } else {
+        const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
+        for (int u = 0; u < U; ++u) packed[u * n_p] = uplink_gain_w(u, ground_m);
+      }
     }
   }
   s.reset_from(std::move(ep));
@@ -486,7 +528,19 @@ std::span<const int> UavState::devices_in_coverage(int p) const {
                static_cast<std::size_t>(ep.cov_start[p + 1] - ep.cov_start[p]));
 }
 
-std::span<const double> UavState::episode_gain_w() const { return dyn_.episode->gain_w; }
+std::vector<double> UavState::episode_gain_w() const {
+  const Episode& ep = *dyn_.episode;
+  if (!ep.gain_w.empty()) return ep.gain_w;
+  const UavGame& g = *game_;
+  const int U = g.num_uavs_, P = g.num_points_, I = ep.num_devices;
+  std::vector<double> gain(static_cast<size_t>(P) * U * I);
+  for (int p = 0; p < P; ++p)
+    for (int u = 0; u < U; ++u)
+      for (int i = 0; i < I; ++i)
+        gain[static_cast<size_t>(p * U + u) * I + i] =
+            g.device_gain_w(u, p, ep.device_x_m[i], ep.device_y_m[i]);
+  return gain;
+}
 
 std::vector<std::uint8_t> UavState::episode_in_coverage() const {
   const Episode& ep = *dyn_.episode;
@@ -745,16 +799,47 @@ void UavState::uplink(SlotTotals& totals) {
     const double* own_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     // The SINRs first, free of data-dependent branches (their latencies overlap), then the
     // bits.
-    const double* gu = ep.gain_w.data() + static_cast<size_t>(p * U + u) * ep.num_devices;
-    for (int k = 0; k < n_u; ++k) {
-      // eq. (4): interference from the devices on subchannel k at the other UAVs.
-      double interference_w = 0.0;
-      for (int v = 0; v < U; ++v) {
-        if (v == u || k >= served_count_[v]) continue;
-        interference_w +=
-            gu[covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]].device];
+    if (!ep.gain_w.empty()) {  // GainStorage::kTable
+      const double* gu = ep.gain_w.data() + static_cast<size_t>(p * U + u) * ep.num_devices;
+      for (int k = 0; k < n_u; ++k) {
+        // eq. (4): interference from the devices on subchannel k at the other UAVs.
+        double interference_w = 0.0;
+        for (int v = 0; v < U; ++v) {
+          if (v == u || k >= served_count_[v]) continue;
+          interference_w +=
+              gu[covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]].device];
+        }
+        sinr_of[k] = own_w[served[u * stride + k]] / (interference_w + noise_w);
       }
-      sinr_of[k] = own_w[served[u * stride + k]] / (interference_w + noise_w);
+    } else {  // GainStorage::kOnDemand: the same powers, interpolated when needed
+      const double* bound_w = &g.interference_bound_w_[static_cast<size_t>(p) * P * U + u];
+      for (int k = 0; k < n_u; ++k) {
+        const double own_power_w = own_w[served[u * stride + k]];
+        // When an upper bound of the interference already gives a SINR above the threshold
+        // whose rate (its cheap lower bound) drains the buffer, the slot sends the whole
+        // buffer whatever the interference: the bits below are those of the exact SINR, which
+        // is only larger. Else the exact interference, as above.
+        if (ep.devices_in_table) {
+          double bound_sum_w = 0.0;
+          for (int v = 0; v < U; ++v)
+            if (v != u && k < served_count_[v]) bound_sum_w += bound_w[dyn_.uav_point[v] * U];
+          const double sinr_floor = own_power_w / (bound_sum_w + noise_w);
+          const double bits = buf[covered[first + served[u * stride + k]].device];
+          if (sinr_floor > threshold && sinr_floor >= 1.0 &&
+              ep.bits_per_log2_unit * log2_1p_lower_bound(sinr_floor) >= bits) {
+            sinr_of[k] = sinr_floor;
+            continue;
+          }
+        }
+        double interference_w = 0.0;
+        for (int v = 0; v < U; ++v) {
+          if (v == u || k >= served_count_[v]) continue;
+          const Episode::Covered& other =
+              covered[ep.cov_start[dyn_.uav_point[v]] + served[v * stride + k]];
+          interference_w += g.device_gain_w(u, p, other.x_m, other.y_m);
+        }
+        sinr_of[k] = own_power_w / (interference_w + noise_w);
+      }
     }
     double bits_u = 0.0;
     for (int k = 0; k < n_u; ++k) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <vector>
 
@@ -502,6 +503,69 @@ TEST(UavEnvTest, GainTableMatchesTheChannelModel) {
   // Beyond the table: exact evaluation.
   const double far = ref_rx_w(c, game.graph().uav_altitudes_m[0], 9000.0);
   EXPECT_NEAR(game.uplink_gain_w(0, 9000.0) / far, 1.0, 1e-12);
+}
+
+TEST(UavEnvTest, InterferenceBoundHoldsForEveryCoveredDevice) {
+  // The uplink skips the exact interference when its bound already drains a buffer: the bound
+  // must hold for every device a UAV at q can serve, seen from every point p. It must also
+  // bind: far pairs get a bound well below the strongest power.
+  for (const double altitude_min_m : {60.0, 100.0}) {
+    Config c;
+    c.scenario.uav_altitude_min_m = altitude_min_m;
+    const UavGame game(c, 5, GainStorage::kOnDemand);
+    const int P = game.num_points(), U = game.num_uavs();
+    int tight = 0;
+    for (std::uint64_t e = 0; e < 5; ++e) {
+      const auto s = game.new_state(e);
+      for (int q = 0; q < P; ++q)
+        for (const int i : s->devices_in_coverage(q))
+          for (int p = 0; p < P; ++p)
+            for (int u = 0; u < U; ++u) {
+              const auto& d = s->layout().devices[i];
+              const double gain_w = game.device_gain_w(u, p, d.x_m, d.y_m);
+              ASSERT_LE(gain_w, game.interference_bound_w(p, q, u))
+                  << "p " << p << " q " << q << " u " << u << " device " << i;
+              tight += game.interference_bound_w(p, q, u) < 0.01 * game.uplink_gain_w(u, 0.0);
+            }
+    }
+    EXPECT_GT(tight, 0);
+  }
+}
+
+TEST(UavEnvTest, GainStoragesGiveTheSameBits) {
+  // kTable and kOnDemand keep the interference powers differently; every slot must agree to
+  // the bit: random safe and random legal play, a reset in between, several seeds, and a
+  // layout with a device beyond the gain table (the exact model) and far from every point.
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    Config c;
+    if (seed == 3) c.scenario.num_points = 6;
+    const UavGame table(c, seed, GainStorage::kTable);
+    const UavGame on_demand(c, seed, GainStorage::kOnDemand);
+    Rng rng(seed);
+    std::vector<std::uint8_t> mask(static_cast<size_t>(table.num_distinct_actions()));
+    for (std::uint64_t e = 0; e < 4; ++e) {
+      scenario::EpisodeLayout layout = scenario::draw_episode(table.graph(), c, 100 + e);
+      if (e == 3) layout.devices[0].x_m = 9000.0;  // beyond the table
+      auto a = table.new_state(layout);
+      auto b = on_demand.new_state(layout);
+      while (!a->is_terminal()) {
+        (e % 2 == 0 ? a->safe_actions_mask(mask) : a->legal_actions_mask(mask));
+        std::vector<int> legal;
+        for (size_t k = 0; k < mask.size(); ++k)
+          if (mask[k]) legal.push_back(static_cast<int>(k));
+        const int action = legal[rng.uniform_int(static_cast<std::uint32_t>(legal.size()))];
+        const double ra = a->apply_action(action), rb = b->apply_action(action);
+        ASSERT_EQ(std::memcmp(&ra, &rb, sizeof ra), 0)
+            << "seed " << seed << " slot " << a->time_slot();
+        const StepRecord &x = a->last_step(), &y = b->last_step();
+        ASSERT_EQ(x.uav_uplink_bits, y.uav_uplink_bits);
+        ASSERT_EQ(x.uav_delivered_bits, y.uav_delivered_bits);
+        ASSERT_EQ(x.successful_uplinks, y.successful_uplinks);
+        ASSERT_EQ(b->is_terminal(), a->is_terminal());
+      }
+      ASSERT_EQ(a->episode_gain_w(), b->episode_gain_w());
+    }
+  }
 }
 
 }  // namespace

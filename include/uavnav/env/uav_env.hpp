@@ -63,14 +63,23 @@ struct StepRecord {
 
 class UavState;
 
+// Where an episode keeps the received powers of eq. (4)'s interference (results are the same
+// bits either way). kTable: the whole |P| x |U| x |I| table at every reset (33 KB at Table I),
+// the fastest steps (what greedy, the planner and the lookahead do: copy + step). kOnDemand:
+// only the covered devices' powers; an interfering device's power is interpolated when a slot
+// needs it, unless a bound already settles the slot's bits. Resets are 2x faster and an
+// episode is 5x smaller: for many environments stepped in turn (VectorEnv).
+enum class GainStorage { kTable, kOnDemand };
+
 class UavGame final : public Game {
  public:
   // Scenario of the run seeded with run_seed: generate_graph(config, graph_seed_of(config,
   // run_seed)), i.e. scenario.graph_seed when it is set.
-  UavGame(const Config& config, std::uint64_t run_seed);
+  UavGame(const Config& config, std::uint64_t run_seed, GainStorage storage = GainStorage::kTable);
   // Explicit graph (tests, hand-built cases). Throws ConfigError if it is malformed
   // (asymmetric, degree > max_degree, altitudes missing...).
-  UavGame(const Config& config, scenario::TrajectoryGraph graph);
+  UavGame(const Config& config, scenario::TrajectoryGraph graph,
+          GainStorage storage = GainStorage::kTable);
   ~UavGame() override;
 
   std::unique_ptr<State> new_initial_state(std::uint64_t episode_seed) const override;
@@ -107,6 +116,12 @@ class UavGame final : public Game {
   // the per-scenario table (cubic interpolation on a 0.5 m grid, relative error < 1e-8;
   // exact channel:: evaluation beyond the table). What the environment uses.
   double uplink_gain_w(int u, double ground_m) const;
+  // Upper bound of device_gain_w(u, p, x, y) over the devices within coverage of point q
+  // (inside the area, give or take device_spread_m): what lets a kOnDemand uplink skip the exact
+  // interference when even the bound leaves a device's buffer drained.
+  double interference_bound_w(int p, int q, int u) const {
+    return interference_bound_w_[(static_cast<std::size_t>(p) * num_points_ + q) * num_uavs_ + u];
+  }
   // The same for a device at (x_m, y_m) and UAV u flying over trajectory point `point`.
   double device_gain_w(int u, int point, double x_m, double y_m) const {
     return uplink_gain_w(u, std::sqrt(ground_distance2_m2(point, x_m, y_m)));
@@ -151,6 +166,9 @@ class UavGame final : public Game {
   double loiter_speed_mps_ = 0.0;
   double loiter_power_w_ = 0.0;
   // Per-scenario tables (see uav_env.cpp).
+  GainStorage gain_storage_ = GainStorage::kTable;
+  std::vector<double> interference_bound_w_;            // [(p * P + q) * U + u], see init_tables
+  double table_box_lo_m_ = 0.0, table_box_hi_m_ = 0.0;  // devices inside are in the table
   bool fill_gains_avx512_ = false;  // the episode gain table's kernel (src/env/simd/)
   std::vector<float> static_observation_;
   std::vector<float> observed_aoi_;       // [age in slots]: the rich observation's AoI entry
@@ -225,10 +243,9 @@ class UavState final : public State {
   std::span<const int> devices_in_coverage(int p) const;
   // The EE that normalises this episode's reward (eq. 19), bit/J.
   double ee_ref_bit_per_j() const;
-  // This episode's uplink tables, read-only (reference implementations): received power
-  // [(p * U + u) * I + i] (eq. 3), coverage [p * I + i] (computed on each call), each device's
-  // point.
-  std::span<const double> episode_gain_w() const;
+  // This episode's uplink tables, for reference implementations: received power
+  // [(p * U + u) * I + i] (eq. 3) and coverage [p * I + i] (both copies), each device's point.
+  std::vector<double> episode_gain_w() const;
   std::vector<std::uint8_t> episode_in_coverage() const;
   std::span<const int> episode_device_point() const;
   double carried_bits(int u) const { return dyn_.carried_bits[u]; }
