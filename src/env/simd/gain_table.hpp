@@ -11,11 +11,16 @@ namespace uavnav::env::simd {
 
 inline constexpr double kGainStepM = 0.5;  // grid of the per-altitude table
 
-// Cubic Lagrange interpolation at ground_m in `row` (received power at k * kGainStepM, k <
-// size): nodes b..b+3 at t = -1, 0, 1, 2, one-sided at the origin, where the elevation angle
-// has a kink as a function of the signed distance. False, *out untouched, beyond the table
-// (or for a NaN or negative distance).
-inline bool interpolate_gain(const double* row, int size, double ground_m, double* out) {
+// Cubic Lagrange interpolation at ground_m on a grid of `size` nodes (power at k * kGainStepM):
+// nodes b..b+3 at t = -1, 0, 1, 2, one-sided at the origin, where the elevation angle has a
+// kink as a function of the signed distance. The weights depend on the distance only, so the
+// UAVs' rows share them.
+struct Interpolation {
+  int node;  // b
+  double w0, w1, w2, w3;
+};
+// False beyond the grid (or for a NaN or negative distance).
+inline bool interpolation_at(int size, double ground_m, Interpolation* out) {
   const double x = ground_m * (1.0 / kGainStepM);
   if (!(x < size) || !(ground_m >= 0.0)) return false;
   const int k = static_cast<int>(x);
@@ -26,11 +31,20 @@ inline bool interpolate_gain(const double* row, int size, double ground_m, doubl
     t -= 1.0;
   }
   if (b + 3 >= size) return false;
-  const double* g = row + b;
   const double tm1 = t - 1.0, tm2 = t - 2.0, tp1 = t + 1.0;
-  const double w0 = -(t * tm1 * tm2) * (1.0 / 6.0), w1 = (tp1 * tm1 * tm2) * 0.5;
-  const double w2 = -(tp1 * t * tm2) * 0.5, w3 = (tp1 * t * tm1) * (1.0 / 6.0);
-  *out = w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+  *out = {b, -(t * tm1 * tm2) * (1.0 / 6.0), (tp1 * tm1 * tm2) * 0.5, -(tp1 * t * tm2) * 0.5,
+          (tp1 * t * tm1) * (1.0 / 6.0)};
+  return true;
+}
+inline double interpolate(const double* row, const Interpolation& in) {
+  const double* g = row + in.node;
+  return in.w0 * g[0] + in.w1 * g[1] + in.w2 * g[2] + in.w3 * g[3];
+}
+// The two in one: *out = the interpolated power, or false (*out untouched) beyond the grid.
+inline bool interpolate_gain(const double* row, int size, double ground_m, double* out) {
+  Interpolation in;
+  if (!interpolation_at(size, ground_m, &in)) return false;
+  *out = interpolate(row, in);
   return true;
 }
 
