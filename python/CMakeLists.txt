@@ -33,7 +33,9 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "uavnav: Python bindings for ${chosen} (it has numpy)")
 
-pybind11_add_module(uavnav_python MODULE src/uavnav_python.cpp)
+# NO_EXTRAS: no LTO (the core is linked from its static libraries, so LTO would only re-split
+# this one file, at a minute per build on a 2-core machine) and no stripping.
+pybind11_add_module(uavnav_python MODULE NO_EXTRAS src/uavnav_python.cpp)
 set_target_properties(uavnav_python PROPERTIES OUTPUT_NAME _uavnav
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/uavnav)
 target_link_libraries(uavnav_python PRIVATE uavnav_lib)

@@ -56,8 +56,10 @@ TEST(GainTableKernels, EveryLevelGivesTheBitsOfInterpolateGain) {
     for (const Kernel& k : kernels()) {
       std::vector<double> got(static_cast<size_t>(U) * n, -1.0);
       ASSERT_TRUE(k.fill(table, px, py, x.data(), y.data(), n, got.data(), n)) << k.name;
-      EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(double)), 0)
-          << k.name << ", n = " << n;
+      if (n > 0) {  // (memcmp of an empty vector's null data is undefined)
+        EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(double)), 0)
+            << k.name << ", n = " << n;
+      }
     }
   }
 }

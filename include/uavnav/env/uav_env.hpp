@@ -68,7 +68,7 @@ class UavState;
 // the fastest steps (what greedy, the planner and the lookahead do: copy + step). kOnDemand:
 // only the covered devices' powers; an interfering device's power is interpolated when a slot
 // needs it, unless a bound already settles the slot's bits. Resets are 2x faster and an
-// episode is 5x smaller: for many environments stepped in turn (VectorEnv).
+// episode is 4x smaller: for many environments stepped in turn (VectorEnv).
 enum class GainStorage { kTable, kOnDemand };
 
 class UavGame final : public Game {
