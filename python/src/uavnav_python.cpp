@@ -347,6 +347,7 @@ class VectorEnv {
     if (num_threads < 1 || num_threads > 1024)
       throw ConfigError("num_threads = " + std::to_string(num_threads) + ": allowed 1..1024");
     slots_.resize(static_cast<std::size_t>(num_envs));
+    legal_moves_.resize(slots_.size() * static_cast<std::size_t>(scenario_.game().num_uavs()));
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       slots_[i].base_seed = seed;
       slots_[i].index = i;
@@ -388,9 +389,16 @@ class VectorEnv {
                                   std::to_string(slots_.size()) + ",)");
     }
     const std::int64_t* a = actions.data();
+    const int U = scenario_.game().num_uavs(), M = scenario_.game().moves_per_uav();
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       if (slots_[i].needs_reset) continue;  // the action is ignored: this env resets
-      if (a[i] < 0 || a[i] > 0x7fffffff || !slots_[i].state->is_legal(static_cast<int>(a[i]))) {
+      // UavState::is_legal from the move counts fill() kept: this pass reads one small array
+      // instead of every env's state (which the stepping pass then reads again).
+      bool legal = a[i] >= 0 && a[i] < scenario_.num_actions();
+      std::int64_t rest = a[i];
+      for (int u = 0; legal && u < U; ++u, rest /= M)
+        legal = rest % M < legal_moves_[i * static_cast<std::size_t>(U) + u];
+      if (!legal) {
         throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
                                     std::to_string(a[i]) + " is not a valid joint action now");
       }
@@ -432,9 +440,11 @@ class VectorEnv {
       throw std::out_of_range("env index " + std::to_string(i) + " out of range or not reset");
     return slots_[i];
   }
-  void fill(std::size_t i, float* obs, std::uint8_t* masks) const {
+  void fill(std::size_t i, float* obs, std::uint8_t* masks) {
     const env::UavState& s = *slots_[i].state;
-    const int O = scenario_.obs_size(), A = scenario_.num_actions();
+    const int O = scenario_.obs_size(), A = scenario_.num_actions(), U = s.num_uavs();
+    for (int u = 0; u < U; ++u)
+      legal_moves_[i * static_cast<std::size_t>(U) + u] = s.is_terminal() ? 0 : s.num_moves(u);
     write_observation(s, scenario_.mode(), obs + i * static_cast<std::size_t>(O), O);
     std::uint8_t* mask = masks + i * static_cast<std::size_t>(A);
     if (s.is_terminal()) {  // the next step resets it and ignores its action: allow stay
@@ -448,6 +458,7 @@ class VectorEnv {
   Scenario scenario_;
   MaskKind mask_;
   std::vector<Slot> slots_;
+  std::vector<int> legal_moves_;  // [i * num_uavs + u]: UavState::num_moves(u) of env i now
   Pool pool_;
   bool reset_done_ = false;
   py::array_t<float> obs_;

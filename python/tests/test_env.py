@@ -125,6 +125,19 @@ def test_masks_and_autoreset():
     bad = np.array([0, int(np.flatnonzero(info["action_mask"][1] == 0)[0])])
     with pytest.raises(ValueError, match=r"actions\[1\]"):
         vec.step(bad)
+    # Every action the valid mask refuses is refused (out-of-range ones too), and every one it
+    # allows is taken; the default mask (safe) is a subset of it.
+    valid = uavnav.VectorEnv(2, config={"scenario.num_points": 6, "scenario.horizon_slots": 3},
+                             seed=2, mask="valid")
+    _, valid_info = valid.reset()
+    assert np.all(valid_info["action_mask"] >= vec.reset(seed=2)[1]["action_mask"])
+    allowed = valid_info["action_mask"][1]
+    for a in list(np.flatnonzero(allowed == 0)) + [-1, 125, 2**40]:
+        with pytest.raises(ValueError, match=r"actions\[1\]"):
+            valid.step(np.array([0, a], dtype=np.int64))
+    for a in np.flatnonzero(allowed):
+        valid.reset(seed=2)
+        valid.step(np.array([0, a], dtype=np.int64))
 
 
 def test_bad_arguments_raise_value_error_naming_the_key():

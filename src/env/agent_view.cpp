@@ -34,7 +34,7 @@ Features parse_features(const std::string& name) {
 
 AgentView agent_view(const AgentConfig& config) {
   return {parse_action_set(config.action_set), parse_shaping(config.reward_shaping),
-          parse_features(config.features)};
+          parse_features(config.features), config.aoi_miss_ee_weight};
 }
 
 namespace {
@@ -80,8 +80,11 @@ void agent_observation(const UavState& state, const AgentView& view, std::span<f
       const int before = state.uncovered_points();
       for (int a = 0; a < n; ++a) {
         if (mask[a] == 0) continue;
-        prior[a] = static_cast<float>(
-            one_step_reward(state, a, view.shaping == Shaping::kCoverage, before, *scratch));
+        double reward =
+            one_step_reward(state, a, view.shaping == Shaping::kCoverage, before, *scratch);
+        if (view.aoi_miss_ee_weight != 0.0)
+          reward += aoi_miss_ee_credit(*scratch, view.aoi_miss_ee_weight);
+        prior[a] = static_cast<float>(reward);
       }
     }
   }
@@ -154,9 +157,12 @@ bool AgentState::is_legal(int joint_action) const {
 }
 
 double AgentState::apply_action(int joint_action) {
-  if (view_.shaping == Shaping::kNone) return base_->apply_action(joint_action);
   const int before = base_->uncovered_points();
-  return coverage_shaped_reward(*base_, base_->apply_action(joint_action), before);
+  double reward = base_->apply_action(joint_action);
+  if (view_.shaping == Shaping::kCoverage) reward = coverage_shaped_reward(*base_, reward, before);
+  if (view_.aoi_miss_ee_weight != 0.0)
+    reward += aoi_miss_ee_credit(*base_, view_.aoi_miss_ee_weight);
+  return reward;
 }
 
 std::unique_ptr<State> AgentState::clone() const {

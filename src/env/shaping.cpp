@@ -13,6 +13,12 @@ double coverage_shaped_reward(const UavState& state, double reward, int uncovere
   return reward;
 }
 
+double aoi_miss_ee_credit(const UavState& state, double weight) {
+  const StepRecord& r = state.last_step();
+  if (weight == 0.0 || !r.aoi_violated || r.trajectory_violated || r.energy_violated) return 0.0;
+  return weight * state.game().config().mdp.alpha1 * r.normalised_ee;
+}
+
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
                        int uncovered_before, UavState& scratch) {
   scratch.copy_from(state);

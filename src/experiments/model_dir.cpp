@@ -46,39 +46,43 @@ nlohmann::json model_layout(const env::UavGame& game, const AgentConfig& agent,
                             std::uint64_t graph_seed) {
   const Config& c = game.config();
   const env::AgentView view = env::agent_view(agent);
-  return {{"env", "uav"},
-          {"observation", c.mdp.observation},
-          {"env_observation_size", game.observation_size()},
-          {"observation_fields",
-           c.mdp.observation == "rich"
-               ? "per UAV (x, y, h); b (x, y); running EE; running AoI; per point AoI; per "
-                 "point owner; per UAV battery; per UAV carried share; t/T"
-               : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
-          {"features", agent.features},
-          {"feature_fields",
-           view.features == env::Features::kEnv
-               ? "none"
-               : std::string("then per UAV u, per move k: exists, data waiting at the target, "
-                             "target AoI, target unvisited, target is b, link length / (v_max "
-                             "slot)") +
-                     (view.features == env::Features::kLookahead
-                          ? "; then per joint action a: its one-step reward (shaped as "
-                            "reward_shaping) when a is in the action set, else 0, added to Q(a)"
-                          : "")},
-          {"agent_observation_size", env::agent_observation_size(game, view.features)},
-          {"action_set", agent.action_set},
-          {"reward_shaping", agent.reward_shaping},
-          {"head", agent.head},
-          {"num_uavs", game.num_uavs()},
-          {"num_points", game.num_points()},
-          {"max_degree", c.scenario.max_degree},
-          {"moves_per_uav", game.moves_per_uav()},
-          {"num_actions", game.num_distinct_actions()},
-          {"joint_action",
-           "a = sum_u m_u * moves_per_uav^u; m_u = 0 stay, k = k-th neighbour of the UAV's point"},
-          {"horizon_slots", game.horizon_slots()},
-          {"graph_seed", graph_seed},
-          {"graph_fingerprint", hex16(graph_fingerprint(game.graph()))}};
+  nlohmann::json layout = {
+      {"env", "uav"},
+      {"observation", c.mdp.observation},
+      {"env_observation_size", game.observation_size()},
+      {"observation_fields",
+       c.mdp.observation == "rich"
+           ? "per UAV (x, y, h); b (x, y); running EE; running AoI; per point AoI; per "
+             "point owner; per UAV battery; per UAV carried share; t/T"
+           : "per UAV (x, y, h); b (x, y); running EE; running AoI"},
+      {"features", agent.features},
+      {"feature_fields",
+       view.features == env::Features::kEnv
+           ? "none"
+           : std::string("then per UAV u, per move k: exists, data waiting at the target, "
+                         "target AoI, target unvisited, target is b, link length / (v_max "
+                         "slot)") +
+                 (view.features == env::Features::kLookahead
+                      ? "; then per joint action a: its one-step reward (shaped as "
+                        "reward_shaping) when a is in the action set, else 0, added to Q(a)"
+                      : "")},
+      {"agent_observation_size", env::agent_observation_size(game, view.features)},
+      {"action_set", agent.action_set},
+      {"reward_shaping", agent.reward_shaping},
+      {"head", agent.head},
+      {"num_uavs", game.num_uavs()},
+      {"num_points", game.num_points()},
+      {"max_degree", c.scenario.max_degree},
+      {"moves_per_uav", game.moves_per_uav()},
+      {"num_actions", game.num_distinct_actions()},
+      {"joint_action",
+       "a = sum_u m_u * moves_per_uav^u; m_u = 0 stay, k = k-th neighbour of the UAV's point"},
+      {"horizon_slots", game.horizon_slots()},
+      {"graph_seed", graph_seed},
+      {"graph_fingerprint", hex16(graph_fingerprint(game.graph()))}};
+  // Only when set, so models trained without it keep their bytes.
+  if (agent.aoi_miss_ee_weight != 0.0) layout["aoi_miss_ee_weight"] = agent.aoi_miss_ee_weight;
+  return layout;
 }
 
 env::AgentView model_view(const rl::ModelMeta& meta, const std::string& source) {
@@ -93,6 +97,11 @@ env::AgentView model_view(const rl::ModelMeta& meta, const std::string& source) 
   agent.action_set = field("action_set");
   agent.reward_shaping = field("reward_shaping");
   agent.features = field("features");
+  if (layout.contains("aoi_miss_ee_weight")) {
+    if (!layout["aoi_miss_ee_weight"].is_number())
+      throw InputError("model '" + source + "': layout.aoi_miss_ee_weight is not a number");
+    agent.aoi_miss_ee_weight = layout["aoi_miss_ee_weight"].get<double>();
+  }
   try {
     return env::agent_view(agent);
   } catch (const ConfigError& e) {

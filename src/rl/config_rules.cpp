@@ -47,6 +47,9 @@ namespace {
       {UAVNAV_CONFIG_KEY(section, reward_shaping),                                                \
        {"coverage", "none"},                                                                      \
        "coverage: the (16) penalty credited when a point is covered; none: as in the paper"},     \
+      {UAVNAV_CONFIG_KEY(section, aoi_miss_ee_weight), ConfigRange::closed(0, 1),                 \
+       "training reward: in a slot that breaks (18) only, where eq. (19) pays 0, this share of "  \
+       "alpha1 times the slot's normalised EE (0: eq. (19))"},                                    \
       {UAVNAV_CONFIG_KEY(section, features),                                                      \
        {"moves", "env", "lookahead"},                                                             \
        "network input: moves (observation plus per-(UAV, move) features), env (observation) or "  \

@@ -72,6 +72,63 @@ TEST(AgentEnv, CoverageShapingChangesTheReturnByAConstant) {
   }
 }
 
+// agent.aoi_miss_ee_weight = w: the training reward (and the lookahead input) pays w alpha_1
+// times the slot's normalised EE exactly in the slots that break (18) and keep (15) and (17).
+TEST(AgentEnv, AoiMissEeCreditIsPaidOnlyWhere18AloneBreaks) {
+  Config c = small_scenario();
+  c.mdp.alpha1 = 2.0;
+  c.mdp.aoi_threshold = 0.3;  // so random moves break (18) in some slots and keep it in others
+  const UavGame game(c, 4);
+  const double w = 0.4;
+  const AgentGame agent(game, {ActionSet::kValid, Shaping::kNone, Features::kLookahead, w});
+  const int n = game.num_distinct_actions();
+  const int prior_at = lookahead_offset(game, Features::kLookahead);
+  std::vector<std::uint8_t> mask(n);
+  std::vector<float> obs(agent.observation_size());
+  int credited = 0, not_credited = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::uint64_t seed = derive_seed(4, Stream::kTestEpisode, static_cast<std::uint64_t>(k));
+    auto state = agent.new_initial_state(seed);
+    std::unique_ptr<UavState> plain = game.new_state(seed);
+    Rng rng(seed);
+    while (!state->is_terminal()) {
+      state->legal_actions_mask(mask);
+      state->observation(obs);
+      // The prior of every legal action: eq. (19) of that one slot plus its credit.
+      for (int a = 0; a < n; ++a) {
+        if (mask[a] == 0) continue;
+        UavState next(game);
+        next.copy_from(*plain);
+        const double r19 = next.apply_action(a);
+        const StepRecord& r = next.last_step();
+        const bool pays = r.aoi_violated && !r.trajectory_violated && !r.energy_violated;
+        ASSERT_EQ(obs[prior_at + a],
+                  static_cast<float>(r19 + (pays ? w * 2.0 * r.normalised_ee : 0.0)))
+            << "action " << a;
+      }
+      int a = 0;
+      do {
+        a = static_cast<int>(rng.uniform_int(static_cast<std::uint32_t>(n)));
+      } while (mask[a] == 0);
+      const double got = state->apply_action(a);
+      const double r19 = plain->apply_action(a);
+      const StepRecord& r = plain->last_step();
+      const bool pays = r.aoi_violated && !r.trajectory_violated && !r.energy_violated;
+      EXPECT_DOUBLE_EQ(got, r19 + (pays ? w * 2.0 * r.normalised_ee : 0.0));
+      if (pays) {
+        if (!r.final_slot) {
+          EXPECT_EQ(r19, 0.0);  // the case eq. (19) pays nothing for
+        }
+        credited += r.normalised_ee > 0.0;
+      } else {
+        ++not_credited;
+      }
+    }
+  }
+  EXPECT_GT(credited, 0);
+  EXPECT_GT(not_credited, 0);
+}
+
 TEST(AgentEnv, MoveFeaturesDescribeEachMove) {
   const UavGame game(Config{}, 3);
   const AgentGame agent(game, {ActionSet::kSafe, Shaping::kCoverage, Features::kMoves});

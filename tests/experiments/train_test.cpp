@@ -164,6 +164,24 @@ TEST(Train, BranchingModelActsThroughItsHead) {
   EXPECT_THROW(make_policy(dir.string(), env::UavGame(changed, 3)), ConfigError);
 }
 
+// A model remembers agent.aoi_miss_ee_weight (its lookahead input depends on it); a model
+// trained without it keeps the layout it always had.
+TEST(Train, ModelLayoutCarriesTheAoiMissEeWeight) {
+  Config c;
+  c.scenario.num_points = 6;
+  const env::UavGame game(c, 1);
+  AgentConfig agent = uavnav_agent_defaults();
+  rl::ModelMeta meta;
+  meta.layout = model_layout(game, agent, 1);
+  EXPECT_FALSE(meta.layout.contains("aoi_miss_ee_weight"));
+  EXPECT_EQ(model_view(meta, "m").aoi_miss_ee_weight, 0.0);
+  agent.aoi_miss_ee_weight = 0.3;
+  meta.layout = model_layout(game, agent, 1);
+  EXPECT_EQ(model_view(meta, "m").aoi_miss_ee_weight, 0.3);
+  meta.layout["aoi_miss_ee_weight"] = "0.3";
+  EXPECT_THROW(model_view(meta, "m"), InputError);
+}
+
 struct CliResult {
   int status = -1;
   std::string out;

@@ -95,6 +95,9 @@ struct AgentConfig {
   std::string action_set = "safe";          // "safe": valid moves keeping (15); "valid": all valid
   std::string reward_shaping = "coverage";  // "coverage": (16) credited when a point is covered
   std::string features = "moves";           // "moves": env observation + per-(UAV, move) features
+  // Training reward only: in a slot that breaks (18) and keeps (15) and (17), where eq. (19)
+  // pays 0, pay this share of alpha1 times the slot's normalised EE (0: eq. (19) as is).
+  double aoi_miss_ee_weight = 0.0;
   // Components beyond the paper (docs/agents.md, "The uavnav agent"); the defaults are the
   // paper's Algorithm 1.
   std::string target = "max";        // "max": eq. (25); "double": Double DQN (van Hasselt 2016)

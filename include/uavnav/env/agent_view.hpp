@@ -46,6 +46,7 @@ struct AgentView {
   ActionSet action_set = ActionSet::kSafe;
   Shaping shaping = Shaping::kCoverage;
   Features features = Features::kMoves;
+  double aoi_miss_ee_weight = 0.0;  // agent.aoi_miss_ee_weight (shaping.hpp)
 };
 
 // The agent's observation of `state` (size agent_observation_size(game, features)).

@@ -15,6 +15,12 @@ class UavState;
 // uncovered at its start (a constant of the episode).
 double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before);
 
+// The EE credit of the slot `state` has just played (agent.aoi_miss_ee_weight = w): w alpha_1
+// times its normalised EE when the slot broke (18) and kept (15) and (17), the one case where
+// eq. (19) pays 0 whatever the EE; else 0. Greedy's default tie rule ranks such slots by EE
+// too (docs/model.md); this gives a learner the same second objective as a scalar.
+double aoi_miss_ee_credit(const UavState& state, double weight);
+
 // One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
 // of the same game) becomes `state` with the legal joint action `action` played, and the
 // slot's reward is returned, coverage-shaped when `coverage_shaping` (uncovered_before:
