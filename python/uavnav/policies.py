@@ -12,8 +12,8 @@ _T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2
 
 class Policy:
     """A policy of uavnav: policy(env) returns its joint action for the current state of a
-    UavRelayEnv. spec: greedy, greedy-shaped, patrol, random-safe, random, stay, planner,
-    oracle, or a model directory written by `uavnav train`. Bound to one env at a time (a
+    UavRelayEnv. spec: greedy, greedy-shaped, greedy-credit, patrol, random-safe, random, stay,
+    planner, oracle, or a model directory written by `uavnav train`. Bound to one env at a time (a
     model must fit the env's scenario and graph); called with another env it rebinds."""
 
     def __init__(self, spec, env=None):

@@ -22,6 +22,7 @@ AgentConfig uavnav_agent_defaults() {
   a.replay = "prioritized";
   a.demo_episodes = 100;  // the planner's, of the 4000 (docs/agents.md, "Demonstrations")
   a.gamma = 0.95;
+  a.aoi_miss_ee_weight = 0.5;  // the EE credit where only (18) breaks (docs/agents.md)
   return a;
 }
 

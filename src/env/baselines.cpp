@@ -82,8 +82,9 @@ int GreedyPolicy::select_action(const State& state) {
   std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
-    const double reward = one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping,
-                                          uncovered_before, *scratch_);
+    double reward = one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping,
+                                    uncovered_before, *scratch_);
+    if (options_.ee_credit) reward += aoi_miss_ee_credit(*scratch_, options_.aoi_miss_ee_weight);
     const StepRecord& step = scratch_->last_step();
     bool take = best_action < 0 || reward > best_reward;
     if (!take && reward == best_reward) {
@@ -338,8 +339,8 @@ int PatrolPolicy::select_action(const State& state) {
 // ---- factory ------------------------------------------------------------------------------
 
 const std::vector<std::string>& baseline_policy_names() {
-  static const std::vector<std::string> kNames = {"random", "random-safe", "stay",
-                                                  "patrol", "greedy",      "greedy-shaped"};
+  static const std::vector<std::string> kNames = {
+      "random", "random-safe", "stay", "patrol", "greedy", "greedy-shaped", "greedy-credit"};
   return kNames;
 }
 
@@ -348,6 +349,11 @@ std::unique_ptr<Policy> make_baseline_policy(const std::string& name, const UavG
   if (name == "greedy" || name == "greedy-shaped") {
     return std::make_unique<GreedyPolicy>(
         GreedyOptions{parse_tie_break(config.greedy_tie_break), name == "greedy-shaped"});
+  }
+  if (name == "greedy-credit") {  // the uavnav agent's training reward, its weight included
+    return std::make_unique<GreedyPolicy>(
+        GreedyOptions{parse_tie_break(config.greedy_tie_break), true, true,
+                      game.config().agent_uavnav.aoi_miss_ee_weight});
   }
   if (name == "random") return std::make_unique<RandomPolicy>();
   if (name == "random-safe") return std::make_unique<RandomSafePolicy>(game);

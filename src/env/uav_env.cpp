@@ -421,20 +421,32 @@ void UavGame::reset(UavState& s, const scenario::EpisodeLayout& layout) const {
       ep->devices_in_table &= dev_x[i] >= table_box_lo_m_ && dev_x[i] <= table_box_hi_m_ &&
                               dev_y[i] >= table_box_lo_m_ && dev_y[i] <= table_box_hi_m_;
   }
+  thread_local std::vector<double> cov_x_m, cov_y_m;  // kOnDemand: one point's covered devices
   for (int p = 0; p < P; ++p) {
     const int first = ep->cov_start[p], n_p = ep->cov_start[p + 1] - first;
+    double* rows = ep->cov_gain_w.data() + static_cast<std::size_t>(first) * U;  // [u * n_p + k]
     for (int k = 0; k < n_p; ++k) {
       const int i = cov[first + k];
       ep->covered[first + k] = {dev_x[i], dev_y[i], i, ep->device_point[i]};
-      double* packed = ep->cov_gain_w.data() + static_cast<std::size_t>(first) * U + k;
-      if (!ep->gain_w.empty()) {
+      if (!ep->gain_w.empty())
         for (int u = 0; u < U; ++u)
-          packed[u * n_p] = ep->gain_w[(static_cast<std::size_t>(p) * U + u) * I + i];
-      } else {
-        const double ground_m = std::sqrt(ground_distance2_m2(p, dev_x[i], dev_y[i]));
-        for (int u = 0; u < U; ++u) packed[u * n_p] = uplink_gain_w(u, ground_m);
-      }
+          rows[u * n_p + k] = ep->gain_w[(static_cast<std::size_t>(p) * U + u) * I + i];
     }
+    if (!ep->gain_w.empty() || n_p == 0) continue;
+    // kOnDemand: the table kernel on the covered devices alone (the same bits as the table).
+    cov_x_m.resize(static_cast<std::size_t>(n_p));
+    cov_y_m.resize(static_cast<std::size_t>(n_p));
+    for (int k = 0; k < n_p; ++k) {
+      cov_x_m[k] = dev_x[cov[first + k]];
+      cov_y_m[k] = dev_y[cov[first + k]];
+    }
+    const simd::GainTable table{gain_table_w_.data(), gain_table_size_, U};
+    if (!fill_gains_fn()(table, graph_.points[p].x_m, graph_.points[p].y_m, cov_x_m.data(),
+                         cov_y_m.data(), n_p, rows, static_cast<std::size_t>(n_p)))
+      for (int k = 0; k < n_p; ++k) {  // a device beyond the table (explicit layouts only)
+        const double ground_m = std::sqrt(ground_distance2_m2(p, cov_x_m[k], cov_y_m[k]));
+        for (int u = 0; u < U; ++u) rows[u * n_p + k] = uplink_gain_w(u, ground_m);
+      }
   }
   s.reset_from(std::move(ep));
 }
@@ -761,13 +773,16 @@ void UavState::uplink(SlotTotals& totals) {
   }
   double* sinr_of = sinr_scratch.data();
   const Episode::Covered* covered = ep.covered.data();
+  // Association reads the compact device list (4 bytes a device, not the 24 of `covered`):
+  // these are the first touches of the episode's rows, cache misses when many envs take turns.
+  const int* cov_device = ep.cov_devices.data();
   for (int u = 0; u < U; ++u) {
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     const double* power_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     for (int k = 0; k < n_p; ++k) {
-      Candidate& c = best[covered[first + k].device];
+      Candidate& c = best[cov_device[first + k]];
       if (power_w[k] > c.power_w) c = {power_w[k], u};
     }
   }
@@ -781,13 +796,13 @@ void UavState::uplink(SlotTotals& totals) {
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     int count = 0;
     for (int k = 0; k < n_p; ++k)
-      if (best[covered[first + k].device].uav == u) served[u * stride + count++] = k;
+      if (best[cov_device[first + k]].uav == u) served[u * stride + count++] = k;
     served_count_[u] = count;
   }
   for (int u = 0; u < U; ++u) {  // back to "no candidate" for the next slot
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
-    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) best[covered[c].device] = {};
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) best[cov_device[c]] = {};
   }
   const double noise_w = g.uplink_noise_w_;
   const double threshold = g.sinr_threshold_linear_;

@@ -410,6 +410,8 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
     const std::string uavnav_config_text =
         sections_text({"agent_uavnav"}, config.agent_uavnav.demo_episodes > 0);
     const std::string planner_config_text = sections_text({"planner", "oracle"}, false);
+    // greedy-credit decides on the uavnav agent's training reward (its EE credit weight).
+    const std::string credit_config_text = sections_text({"agent_uavnav"}, false);
     for (const auto& algorithm : spec.algorithms) {
       for (int s = 0; s < seeds; ++s) {
         JobSpec job;
@@ -426,6 +428,7 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity = (algorithm == "uavnav"               ? uavnav_config_text
+                                      : algorithm == "greedy-credit"      ? credit_config_text
                                       : is_learning_algorithm(algorithm)  ? agent_config_text
                                       : is_reference_algorithm(algorithm) ? planner_config_text
                                                                           : baseline_config_text) +

@@ -254,6 +254,49 @@ TEST(GreedyPolicy, ChoiceEqualsTheRewardOfApplyingIt) {
   }
 }
 
+// greedy-credit ranks by the uavnav agent's training reward: eq. (19), the coverage credit and
+// the EE credit of agent_uavnav.aoi_miss_ee_weight, each action's value computed here from a
+// clone, the credit part of the chosen value in some slots.
+TEST(GreedyPolicy, CreditRanksByTheUavnavTrainingReward) {
+  Config config = small_config(10);
+  config.mdp.aoi_threshold = 0.3;  // (18) breaks in many slots
+  config.agent_uavnav.aoi_miss_ee_weight = 1.0;
+  const UavGame game(config, 5);
+  auto credit = make_baseline_policy("greedy-credit", game);
+  EXPECT_EQ(credit->name(), "greedy-credit");
+  std::vector<std::uint8_t> safe(game.num_distinct_actions());
+  UavState next(game);
+  int credited = 0;
+  for (int episode = 0; episode < 3; ++episode) {
+    std::unique_ptr<UavState> state = game.new_state(60 + episode);
+    credit->begin_episode(60 + episode);
+    while (!state->is_terminal()) {
+      state->safe_actions_mask(safe);
+      double best = -1e300, best_credit = 0.0;
+      for (std::size_t a = 0; a < safe.size(); ++a) {
+        if (safe[a] == 0) continue;
+        next.copy_from(*state);
+        const int before = state->uncovered_points();
+        const double r =
+            coverage_shaped_reward(next, next.apply_action(static_cast<int>(a)), before);
+        const StepRecord& s = next.last_step();
+        const bool pays = s.aoi_violated && !s.trajectory_violated && !s.energy_violated;
+        const double value_credit = pays ? 1.0 * config.mdp.alpha1 * s.normalised_ee : 0.0;
+        if (r + value_credit > best) {
+          best = r + value_credit;
+          best_credit = value_credit;
+        }
+      }
+      const int a = credit->select_action(*state);
+      ASSERT_EQ(safe[a], 1);
+      EXPECT_DOUBLE_EQ(dynamic_cast<GreedyPolicy&>(*credit).last_best_reward(), best);
+      credited += best_credit > 0.0;
+      state->apply_action(a);
+    }
+  }
+  EXPECT_GT(credited, 0);
+}
+
 TEST(RandomPolicy, PicksOnlyValidActionsAndIsDeterministicPerSeed) {
   const UavGame game(small_config(12), 11);
   auto play = [&](std::uint64_t seed) {

@@ -171,6 +171,7 @@ TEST(Train, ModelLayoutCarriesTheAoiMissEeWeight) {
   c.scenario.num_points = 6;
   const env::UavGame game(c, 1);
   AgentConfig agent = uavnav_agent_defaults();
+  agent.aoi_miss_ee_weight = 0.0;
   rl::ModelMeta meta;
   meta.layout = model_layout(game, agent, 1);
   EXPECT_FALSE(meta.layout.contains("aoi_miss_ee_weight"));

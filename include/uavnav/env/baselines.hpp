@@ -74,11 +74,15 @@ bool ee_rule_prefers(const GreedyScore& candidate, const GreedyScore& incumbent)
 // for every action of the agents' set A_{s_t} (valid and keeping (15); every valid action
 // when none keeps it); ties by `tie_break`. With `coverage_shaping` (greedy-shaped)
 // the immediate reward is the one the agents train on: (16)'s penalty credited when a point
-// is first covered (coverage_shaped_reward). Needs a UavState; it sees the whole simulator
+// is first covered (coverage_shaped_reward). greedy-credit (`ee_credit`) adds the EE credit
+// of weight `aoi_miss_ee_weight` (aoi_miss_ee_credit) too: with the uavnav agent's weight it
+// decides on exactly that agent's training reward. Needs a UavState; it sees the whole simulator
 // state through its clone (buffers, ages, batteries) but never the episode's future.
 struct GreedyOptions {
   TieBreak tie_break = TieBreak::kEe;
   bool coverage_shaping = false;
+  bool ee_credit = false;
+  double aoi_miss_ee_weight = 0.0;
 };
 
 class GreedyPolicy : public Policy {
@@ -88,6 +92,7 @@ class GreedyPolicy : public Policy {
   void begin_episode(std::uint64_t episode_seed) override;
   int select_action(const State& state) override;
   std::string name() const override {
+    if (options_.ee_credit) return "greedy-credit";
     return options_.coverage_shaping ? "greedy-shaped" : "greedy";
   }
   // What the last decision's chosen action scored (for tests and diagnostics): its immediate
