@@ -773,16 +773,13 @@ void UavState::uplink(SlotTotals& totals) {
   }
   double* sinr_of = sinr_scratch.data();
   const Episode::Covered* covered = ep.covered.data();
-  // Association reads the compact device list (4 bytes a device, not the 24 of `covered`):
-  // these are the first touches of the episode's rows, cache misses when many envs take turns.
-  const int* cov_device = ep.cov_devices.data();
   for (int u = 0; u < U; ++u) {
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     const double* power_w = ep.cov_gain_w.data() + static_cast<size_t>(first) * U + u * n_p;
     for (int k = 0; k < n_p; ++k) {
-      Candidate& c = best[cov_device[first + k]];
+      Candidate& c = best[covered[first + k].device];
       if (power_w[k] > c.power_w) c = {power_w[k], u};
     }
   }
@@ -796,13 +793,13 @@ void UavState::uplink(SlotTotals& totals) {
     const int first = ep.cov_start[p], n_p = ep.cov_start[p + 1] - first;
     int count = 0;
     for (int k = 0; k < n_p; ++k)
-      if (best[cov_device[first + k]].uav == u) served[u * stride + count++] = k;
+      if (best[covered[first + k].device].uav == u) served[u * stride + count++] = k;
     served_count_[u] = count;
   }
   for (int u = 0; u < U; ++u) {  // back to "no candidate" for the next slot
     if (!(active >> u & 1u)) continue;
     const int p = dyn_.uav_point[u];
-    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) best[cov_device[c]] = {};
+    for (int c = ep.cov_start[p]; c < ep.cov_start[p + 1]; ++c) best[covered[c].device] = {};
   }
   const double noise_w = g.uplink_noise_w_;
   const double threshold = g.sinr_threshold_linear_;
