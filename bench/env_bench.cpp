@@ -1,7 +1,8 @@
 // Environment throughput on the paper's scenario (3 UAVs, 100 devices, 14 points) with random
 // legal joint actions. Items/s of BM_EnvStep is env steps/s without resets (a finished
 // episode is restarted by copy_from of a saved initial state, ~0.1 us); BM_EnvStepWithReset
-// draws a new episode (UavGame::reset) at every end; BM_EnvReset gives resets/s.
+// draws a new episode (UavGame::reset) at every end; BM_EnvReset gives resets/s (and
+// BM_EnvResetOnDemand those of GainStorage::kOnDemand, the vector env's).
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -73,6 +74,19 @@ void BM_EnvReset(benchmark::State& bench) {
   bench.SetItemsProcessed(bench.iterations());
 }
 BENCHMARK(BM_EnvReset);
+
+// The reset of GainStorage::kOnDemand, which Python's VectorEnv uses: covered powers only.
+void BM_EnvResetOnDemand(benchmark::State& bench) {
+  const UavGame game(Config{}, 1, uavnav::env::GainStorage::kOnDemand);
+  auto s = game.new_state(std::uint64_t{0});
+  std::uint64_t episode = 0;
+  for (auto _ : bench) {
+    game.reset(*s, ++episode);
+    benchmark::DoNotOptimize(s->uav_point(0));
+  }
+  bench.SetItemsProcessed(bench.iterations());
+}
+BENCHMARK(BM_EnvResetOnDemand);
 
 void BM_EnvCopyFrom(benchmark::State& bench) {
   const UavGame game(Config{}, 1);
