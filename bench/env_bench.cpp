@@ -63,8 +63,8 @@ void BM_EnvStepWithReset(benchmark::State& bench) {
 }
 BENCHMARK(BM_EnvStepWithReset);
 
-void BM_EnvReset(benchmark::State& bench) {
-  const UavGame game(Config{}, 1);
+void reset_loop(benchmark::State& bench, uavnav::env::GainStorage storage) {
+  const UavGame game(Config{}, 1, storage);
   auto s = game.new_state(std::uint64_t{0});
   std::uint64_t episode = 0;
   for (auto _ : bench) {
@@ -73,18 +73,11 @@ void BM_EnvReset(benchmark::State& bench) {
   }
   bench.SetItemsProcessed(bench.iterations());
 }
+void BM_EnvReset(benchmark::State& bench) { reset_loop(bench, uavnav::env::GainStorage::kTable); }
 BENCHMARK(BM_EnvReset);
-
 // The reset of GainStorage::kOnDemand, which Python's VectorEnv uses: covered powers only.
 void BM_EnvResetOnDemand(benchmark::State& bench) {
-  const UavGame game(Config{}, 1, uavnav::env::GainStorage::kOnDemand);
-  auto s = game.new_state(std::uint64_t{0});
-  std::uint64_t episode = 0;
-  for (auto _ : bench) {
-    game.reset(*s, ++episode);
-    benchmark::DoNotOptimize(s->uav_point(0));
-  }
-  bench.SetItemsProcessed(bench.iterations());
+  reset_loop(bench, uavnav::env::GainStorage::kOnDemand);
 }
 BENCHMARK(BM_EnvResetOnDemand);
 

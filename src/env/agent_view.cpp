@@ -80,11 +80,8 @@ void agent_observation(const UavState& state, const AgentView& view, std::span<f
       const int before = state.uncovered_points();
       for (int a = 0; a < n; ++a) {
         if (mask[a] == 0) continue;
-        double reward =
-            one_step_reward(state, a, view.shaping == Shaping::kCoverage, before, *scratch);
-        if (view.aoi_miss_ee_weight != 0.0)
-          reward += aoi_miss_ee_credit(*scratch, view.aoi_miss_ee_weight);
-        prior[a] = static_cast<float>(reward);
+        prior[a] = static_cast<float>(one_step_reward(state, a, view.shaping == Shaping::kCoverage,
+                                                      before, *scratch, view.aoi_miss_ee_weight));
       }
     }
   }
@@ -157,9 +154,10 @@ bool AgentState::is_legal(int joint_action) const {
 }
 
 double AgentState::apply_action(int joint_action) {
-  const int before = base_->uncovered_points();
+  const bool coverage = view_.shaping == Shaping::kCoverage;
+  const int before = coverage ? base_->uncovered_points() : 0;
   double reward = base_->apply_action(joint_action);
-  if (view_.shaping == Shaping::kCoverage) reward = coverage_shaped_reward(*base_, reward, before);
+  if (coverage) reward = coverage_shaped_reward(*base_, reward, before);
   if (view_.aoi_miss_ee_weight != 0.0)
     reward += aoi_miss_ee_credit(*base_, view_.aoi_miss_ee_weight);
   return reward;

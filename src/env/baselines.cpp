@@ -82,9 +82,9 @@ int GreedyPolicy::select_action(const State& state) {
   std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
-    double reward = one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping,
-                                    uncovered_before, *scratch_);
-    if (options_.ee_credit) reward += aoi_miss_ee_credit(*scratch_, options_.aoi_miss_ee_weight);
+    const double reward =
+        one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping, uncovered_before,
+                        *scratch_, options_.ee_credit ? options_.aoi_miss_ee_weight : 0.0);
     const StepRecord& step = scratch_->last_step();
     bool take = best_action < 0 || reward > best_reward;
     if (!take && reward == best_reward) {

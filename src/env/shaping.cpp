@@ -20,10 +20,13 @@ double aoi_miss_ee_credit(const UavState& state, double weight) {
 }
 
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
-                       int uncovered_before, UavState& scratch) {
+                       int uncovered_before, UavState& scratch, double aoi_miss_ee_weight) {
   scratch.copy_from(state);
-  const double reward = scratch.apply_action(action);
-  return coverage_shaping ? coverage_shaped_reward(scratch, reward, uncovered_before) : reward;
+  double reward = scratch.apply_action(action);
+  if (coverage_shaping) reward = coverage_shaped_reward(scratch, reward, uncovered_before);
+  // Only when set: adding a credit of 0 could turn a -0.0 reward into +0.0.
+  if (aoi_miss_ee_weight != 0.0) reward += aoi_miss_ee_credit(scratch, aoi_miss_ee_weight);
+  return reward;
 }
 
 }  // namespace uavnav::env

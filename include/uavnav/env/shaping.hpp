@@ -24,8 +24,9 @@ double aoi_miss_ee_credit(const UavState& state, double weight);
 // One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
 // of the same game) becomes `state` with the legal joint action `action` played, and the
 // slot's reward is returned, coverage-shaped when `coverage_shaping` (uncovered_before:
-// state.uncovered_points(), passed so a caller trying every action counts it once).
+// state.uncovered_points(), passed so a caller trying every action counts it once), plus
+// aoi_miss_ee_credit(aoi_miss_ee_weight) when that weight is not 0.
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
-                       int uncovered_before, UavState& scratch);
+                       int uncovered_before, UavState& scratch, double aoi_miss_ee_weight = 0.0);
 
 }  // namespace uavnav::env
