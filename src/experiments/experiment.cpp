@@ -406,9 +406,9 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
       return j.dump();
     };
     const std::string baseline_config_text = sections_text({}, false);
-    const std::string agent_config_text = sections_text({"agent"}, config.agent.demo_episodes > 0);
+    const std::string agent_config_text = sections_text({"agent"}, taught_by_planner(config.agent));
     const std::string uavnav_config_text =
-        sections_text({"agent_uavnav"}, config.agent_uavnav.demo_episodes > 0);
+        sections_text({"agent_uavnav"}, taught_by_planner(config.agent_uavnav));
     const std::string planner_config_text = sections_text({"planner", "oracle"}, false);
     // greedy-credit decides on the uavnav agent's training reward (its EE credit weight).
     const std::string credit_config_text = sections_text({"agent_uavnav"}, false);

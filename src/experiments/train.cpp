@@ -108,7 +108,7 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
              game.num_distinct_actions(), seed, agent_game_.action_factors(),
              agent_game_.action_prior_offset()),
-      teacher_(config_.demo_episodes > 0 ? env::make_planner(game) : nullptr),
+      teacher_(taught_by_planner(config_) ? env::make_planner(game) : nullptr),
       trainer_(agent_game_, agent_, seed, teacher_.get()) {}
 
 const env::UavState& AgentTraining::state() const {

@@ -83,9 +83,12 @@ namespace {
       {UAVNAV_CONFIG_KEY(section, demo_margin), ConfigRange::closed(0, 1e6),                      \
        "demonstrations: margin l of the loss max_a [Q(s,a) + l [a != a_E]] - Q(s,a_E), in "       \
        "reward units"},                                                                           \
+      {UAVNAV_CONFIG_KEY(section, demo_loss_weight), ConfigRange::closed(0, 1e6),                 \
+       "demonstrations: weight lambda_E of that margin loss (0 = the TD loss only)"},             \
   {                                                                                               \
-    UAVNAV_CONFIG_KEY(section, demo_loss_weight), ConfigRange::closed(0, 1e6),                    \
-        "demonstrations: weight lambda_E of that margin loss (0 = the TD loss only)"              \
+    UAVNAV_CONFIG_KEY(section, expert_label_rate), ConfigRange::closed(0, 1),                     \
+        "share of the agent's own training steps, after the demonstrations, labelled with the "   \
+        "planner's action there (DAgger); the margin loss applies to them (0 = none)"             \
   }
 
 void check_agent(const std::string& section, const AgentConfig& a, const Config& c) {

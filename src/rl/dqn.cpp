@@ -219,6 +219,7 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
       pending_obs_(Eigen::MatrixXf::Zero(obs_size, config.n_step)),
       pending_actions_(config.n_step, 0),
       pending_rewards_(config.n_step, 0.0),
+      pending_experts_(config.n_step, -1),
       best_next_(batch_size_, -1) {
   if (head_.num_actions() != num_actions) {
     throw std::invalid_argument("DqnAgent: action factors do not multiply to num_actions");
@@ -227,6 +228,11 @@ DqnAgent::DqnAgent(Algo algo, const AgentConfig& config, int obs_size, int num_a
     throw ConfigError(agent_section(algo) +
                       ".demo_episodes = " + std::to_string(config.demo_episodes) +
                       ": dqn has no replay memory to keep demonstrations in; allowed: 0");
+  }
+  if (algo == Algo::kDqn && config.expert_label_rate > 0.0) {
+    throw ConfigError(agent_section(algo) +
+                      ".expert_label_rate = " + config_number_text(config.expert_label_rate) +
+                      ": dqn has no replay memory to keep labels in; allowed: 0");
   }
   online_.initialise(derive_seed(seed, Stream::kNetworkInit), Init::kHe);
   if (action_prior_offset >= 0) {
@@ -285,8 +291,9 @@ void DqnAgent::refresh_bootstrap_values() {
 
 void DqnAgent::remember(std::span<const float> obs, int action, double reward,
                         std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
-                        bool done) {
-  const int slot = memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done);
+                        bool done, int expert) {
+  const int slot =
+      memory_.push(obs, action, static_cast<float>(reward), next_obs, next_mask, done, expert);
   if (target_kind_ == TargetKind::kMax) {
     memory_.set_next_value(slot, bootstrap_value(next_obs, next_mask, done));
   }
@@ -303,22 +310,23 @@ void DqnAgent::emit_pending(std::span<const float> next_obs,
   }
   const int first = pending_start_;
   remember(std::span<const float>(pending_obs_.col(first).data(), obs_size_),
-           pending_actions_[first], ret, next_obs, next_mask, done);
+           pending_actions_[first], ret, next_obs, next_mask, done, pending_experts_[first]);
   pending_start_ = (pending_start_ + 1) % n;
   --pending_count_;
 }
 
 bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
-                       bool done, Rng& replay_rng, double* loss) {
+                       bool done, Rng& replay_rng, double* loss, int expert) {
   const int n = config_.n_step;
   if (n == 1) {
-    remember(obs, action, reward, next_obs, next_mask, done);  // eq. (25) as the paper has it
+    remember(obs, action, reward, next_obs, next_mask, done, expert);  // eq. (25) as in the paper
   } else {
     const int slot = (pending_start_ + pending_count_) % n;
     std::copy(obs.begin(), obs.end(), pending_obs_.col(slot).data());
     pending_actions_[slot] = action;
     pending_rewards_[slot] = reward;
+    pending_experts_[slot] = expert;
     ++pending_count_;
     if (done) {
       while (pending_count_ > 0) emit_pending(next_obs, next_mask, true);
@@ -374,6 +382,7 @@ double DqnAgent::general_loss(const Batch& batch) {
   const int c = head.components();
   const float scale = 1.0f / static_cast<float>(n * c);
   double total = 0.0;
+  const bool margin = margin_active();
   for (int j = 0; j < n; ++j) {
     const float* out = online_ws_.output().col(j).data();
     head.component_values(out, online_ws_.input().col(j).data(), batch.actions[j], qc_.data());
@@ -389,7 +398,7 @@ double DqnAgent::general_loss(const Batch& batch) {
     td_abs_[j] = abs_sum / static_cast<float>(c);
     float* dout = online_ws_.output_grad().col(j).data();
     head.component_backward(batch.actions[j], dqc_.data(), dout);
-    if (memory_.is_kept(batch.slots[j]) && config_.demo_loss_weight > 0.0) {
+    if (margin && batch.experts[j] >= 0) {
       total += static_cast<double>(c) * margin_loss(batch, j, dout);
     }
   }
@@ -404,7 +413,7 @@ double DqnAgent::margin_loss(const Batch& batch, int j, float* dout) {
   const float* out = online_ws_.output().col(j).data();
   const float* in = online_ws_.input().col(j).data();
   head.joint_values(out, in, scratch_.data());
-  const int expert = batch.actions[j];
+  const int expert = batch.experts[j];
   int best = expert;
   const float lambda = static_cast<float>(config_.demo_loss_weight);
   const float loss =
@@ -424,6 +433,11 @@ double DqnAgent::margin_loss(const Batch& batch, int j, float* dout) {
 
 void DqnAgent::end_demonstrations() { memory_.keep_first(memory_.size()); }
 
+bool DqnAgent::margin_active() const {
+  if (config_.demo_loss_weight <= 0.0) return false;
+  return memory_.kept() > 0 || (config_.demo_episodes == 0 && config_.expert_label_rate > 0.0);
+}
+
 double DqnAgent::update(const Batch& batch) {
   const int n = batch.size;
   if (target_kind_ == TargetKind::kDouble) {
@@ -434,8 +448,7 @@ double DqnAgent::update(const Batch& batch) {
   }
   online_ws_.input().leftCols(n) = batch.obs.leftCols(n);
   double l = 0.0;
-  const bool demonstrations = memory_.kept() > 0 && config_.demo_loss_weight > 0.0;
-  if (head_.kind() == HeadKind::kJoint && head_.prior_offset() < 0 && !demonstrations) {
+  if (head_.kind() == HeadKind::kJoint && head_.prior_offset() < 0 && !margin_active()) {
     // Eq. (27) on Q(s, a; theta) of the chosen actions, then one optimiser step.
     const std::span<const int> actions(batch.actions.data(), n);
     forward_selected(online_, online_ws_, n, actions);

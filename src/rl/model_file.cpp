@@ -137,6 +137,10 @@ void save_checkpoint(const std::string& path, const DqnAgent& agent, const Model
            std::span<const std::uint8_t>(mem.done()).first(static_cast<std::size_t>(filled)));
   w.add_u8("replay_next_masks", std::span<const std::uint8_t>(mem.next_masks())
                                     .first(static_cast<std::size_t>(filled * mem.num_actions())));
+  if (agent.config().expert_label_rate > 0.0) {  // labels beyond the kept demonstrations
+    const std::vector<std::int32_t> experts(mem.experts().begin(), mem.experts().begin() + filled);
+    w.add_i32("replay_experts", experts);
+  }
   if (mem.prioritized()) {
     std::vector<float> priorities(static_cast<std::size_t>(filled));
     for (int i = 0; i < filled; ++i) priorities[i] = mem.priority_at(i);
@@ -189,6 +193,17 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   const auto rs_values = r.f32("replay_next_values", cap);
   const auto rs_done = r.u8("replay_done", cap);
   const auto rs_masks = r.u8("replay_next_masks", cap * mem.num_actions());
+  // The expert's action per slot: stored with labels; else a demonstration's own action.
+  std::vector<std::int32_t> rs_experts;
+  if (r.has_block("replay_experts")) {
+    rs_experts = r.i32("replay_experts", cap);
+    for (const auto e : rs_experts) {
+      if (e < -1 || e >= mem.num_actions()) r.fail("replay expert action out of range");
+    }
+  } else {
+    rs_experts.assign(static_cast<std::size_t>(cap), -1);
+    for (int i = 0; i < kept && i < cap; ++i) rs_experts[i] = rs_actions[i];
+  }
   std::vector<float> rs_priorities;
   if (mem.prioritized()) {
     if (!filled_only) r.fail("a prioritized memory needs a checkpoint of version 0.2 or later");
@@ -230,6 +245,7 @@ CheckpointInfo load_checkpoint(const std::string& path, DqnAgent& agent) {
   copy_into(rs_values, mem.next_values());
   std::copy(rs_done.begin(), rs_done.end(), mem.done().begin());
   std::copy(rs_masks.begin(), rs_masks.end(), mem.next_masks().begin());
+  std::copy(rs_experts.begin(), rs_experts.end(), mem.experts().begin());
   mem.set_position(size, next, kept);
   if (mem.prioritized()) {
     mem.restore_priorities(

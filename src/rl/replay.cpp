@@ -13,6 +13,7 @@ Batch::Batch(int obs_size, int max_batch)
       next_values(Eigen::VectorXf::Zero(max_batch)),
       done(max_batch, 0),
       slots(max_batch, 0),
+      experts(max_batch, -1),
       weights(Eigen::VectorXf::Ones(max_batch)) {}
 
 ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
@@ -27,11 +28,12 @@ ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
   next_values_ = Eigen::VectorXf::Zero(capacity);
   done_.assign(capacity, 0);
   next_masks_.assign(static_cast<std::size_t>(num_actions) * capacity, 0);
+  experts_.assign(capacity, -1);
 }
 
 int ReplayMemory::push(std::span<const float> obs, int action, float reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
-                       bool done) {
+                       bool done, int expert) {
   const int i = next_;
   std::copy(obs.begin(), obs.end(), obs_.col(i).data());
   std::copy(next_obs.begin(), next_obs.end(), next_obs_.col(i).data());
@@ -39,6 +41,7 @@ int ReplayMemory::push(std::span<const float> obs, int action, float reward,
   rewards_[i] = reward;
   next_values_[i] = 0.0f;
   done_[i] = done ? 1 : 0;
+  experts_[i] = expert;
   std::copy(next_mask.begin(), next_mask.end(),
             next_masks_.begin() + static_cast<std::ptrdiff_t>(i) * num_actions_);
   next_ = next_ + 1 == capacity_ ? kept_ : next_ + 1;  // the kept prefix is never overwritten
@@ -54,6 +57,7 @@ void ReplayMemory::gather(int i, int j, Batch& out) const {
   out.rewards[j] = rewards_[i];
   out.next_values[j] = next_values_[i];
   out.done[j] = done_[i];
+  out.experts[j] = experts_[i];
 }
 
 void ReplayMemory::sample(Rng& rng, int n, Batch& out) const {
@@ -122,6 +126,8 @@ void ReplayMemory::keep_first(int count) {
         "with room left");
   }
   kept_ = count;
+  // A demonstration's expert action is its own.
+  std::copy(actions_.begin(), actions_.begin() + count, experts_.begin());
 }
 
 }  // namespace uavnav::rl

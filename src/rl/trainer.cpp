@@ -18,8 +18,9 @@ Trainer::Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed, env
       next_obs_(game.observation_size()),
       mask_(game.num_distinct_actions()),
       next_mask_(game.num_distinct_actions()) {
-  if (agent.config().demo_episodes > 0 && teacher == nullptr) {
-    throw std::invalid_argument("Trainer: agent.demo_episodes > 0 needs a teacher policy");
+  if (taught_by_planner(agent.config()) && teacher == nullptr) {
+    throw std::invalid_argument(
+        "Trainer: agent.demo_episodes > 0 or agent.expert_label_rate > 0 needs a teacher policy");
   }
 }
 
@@ -35,6 +36,9 @@ EpisodeStats Trainer::run_episode(int episode) {
   const int demo_episodes = agent_.config().demo_episodes;
   stats.demonstration = episode < demo_episodes;
   if (stats.demonstration) teacher_->begin_episode(episode_seed);
+  // DAgger-style labels of the agent's own states (none in a demonstration episode).
+  const double label_rate = stats.demonstration ? 0.0 : agent_.config().expert_label_rate;
+  Rng labels(derive_seed(seed_, Stream::kExpertLabel, e));
   game_.reset(*state_, episode_seed);
   state_->observation(obs_);
   state_->legal_actions_mask(mask_);
@@ -46,6 +50,17 @@ EpisodeStats Trainer::run_episode(int episode) {
     if (a < 0 || a >= static_cast<int>(mask_.size()) || mask_[static_cast<std::size_t>(a)] == 0) {
       throw std::logic_error("Trainer: the teacher chose an action outside the agent's set");
     }
+    int expert = -1;  // a demonstration is its own expert action (end_demonstrations)
+    if (label_rate > 0.0 && labels.uniform() < label_rate) {
+      // A fresh search from this state: the teacher's plan of an earlier label does not apply.
+      teacher_->begin_episode(episode_seed);
+      expert = teacher_->select_action(*state_);
+      if (expert < 0 || expert >= static_cast<int>(mask_.size()) ||
+          mask_[static_cast<std::size_t>(expert)] == 0) {
+        throw std::logic_error("Trainer: the teacher's label is outside the agent's set");
+      }
+      ++stats.labels;
+    }
     const double r = state_->apply_action(a);  // line 9
     const bool done = state_->is_terminal();
     state_->observation(next_obs_);
@@ -55,7 +70,8 @@ EpisodeStats Trainer::run_episode(int episode) {
       state_->legal_actions_mask(next_mask_);
     }
     double loss = 0.0;
-    if (agent_.observe(obs_, a, r, next_obs_, next_mask_, done, replay, &loss)) {  // 10-14
+    if (agent_.observe(obs_, a, r, next_obs_, next_mask_, done, replay, &loss,
+                       expert)) {  // 10-14
       loss_sum += loss;
       ++stats.updates;
     }

@@ -36,7 +36,8 @@ Config small_config() {
   c.agent.learn_start_steps = 32;
   c.agent.epsilon_decay_episodes = 6;
   // The uavnav agent with every component on (prioritized replay: its priorities go into
-  // checkpoints; demonstrations: the kept prefix too), and a memory sized for the test.
+  // checkpoints; demonstrations: the kept prefix too; labels: their expert actions), and a
+  // memory sized for the test.
   c.agent_uavnav.learn_start_steps = 32;
   c.agent_uavnav.epsilon_decay_episodes = 6;
   c.agent_uavnav.replay_capacity = 500;
@@ -45,7 +46,8 @@ Config small_config() {
   c.agent_uavnav.head = "dueling";
   c.agent_uavnav.n_step = 3;
   c.agent_uavnav.replay = "prioritized";
-  c.agent_uavnav.demo_episodes = 2;  // the planner's, kept in M (and in checkpoints)
+  c.agent_uavnav.demo_episodes = 2;         // the planner's, kept in M (and in checkpoints)
+  c.agent_uavnav.expert_label_rate = 0.25;  // the planner's labels, in checkpoints too
   return c;
 }
 

@@ -491,6 +491,93 @@ TEST(Demonstrations, TheTeacherPlaysTheFirstEpisodesAndTheyAreKept) {
   EXPECT_THROW(DqnAgent(Algo::kDqn, c, 3, 9, 1), ConfigError);
 }
 
+TEST(Demonstrations, TheTeacherLabelsTheAgentsStatesAtTheRate) {
+  // After the demonstrations, a share expert_label_rate of the agent's own steps gets the
+  // teacher's action at that state as its expert action (DAgger); n = 3, so a label must
+  // follow its state through the pending n-step ring.
+  ToyGame game;
+  for (const double rate : {1.0, 0.5}) {
+    AgentConfig c = components_config();
+    c.n_step = 3;
+    c.replay_capacity = 256;
+    c.demo_episodes = 1;
+    c.expert_label_rate = rate;
+    c.epsilon_start = c.epsilon_end = 1.0;  // the agent explores: its actions are not the teacher's
+    DqnAgent agent(Algo::kUavnav, c, game.observation_size(), game.num_distinct_actions(), 3);
+    EXPECT_THROW(Trainer(game, agent, 3), std::invalid_argument);  // labels need a teacher
+    FirstLegal teacher;
+    Trainer trainer(game, agent, 3, &teacher);
+    const EpisodeStats demo = trainer.run_episode(0);
+    EXPECT_EQ(demo.labels, 0);
+    const int kept = agent.memory().kept();
+    ASSERT_EQ(kept, demo.steps);
+    int labels = 0, steps = 0;
+    for (int e = 1; e < 6; ++e) {
+      const EpisodeStats stats = trainer.run_episode(e);
+      labels += stats.labels;
+      steps += stats.steps;
+    }
+    const ReplayMemory& m = agent.memory();
+    ASSERT_EQ(m.size(), kept + steps);
+    // The teacher's choices after the demonstration are the labels, in step order.
+    const std::vector<int> chosen(teacher.chosen.begin() + kept, teacher.chosen.end());
+    ASSERT_EQ(static_cast<int>(chosen.size()), labels);
+    int seen = 0, differ = 0;
+    for (int i = 0; i < kept; ++i) EXPECT_EQ(m.expert_at(i), m.actions()[i]) << i;
+    for (int i = kept; i < m.size(); ++i) {
+      if (m.expert_at(i) < 0) continue;
+      EXPECT_EQ(m.expert_at(i), chosen[seen]) << i;
+      differ += m.expert_at(i) != m.actions()[i] ? 1 : 0;
+      ++seen;
+    }
+    EXPECT_EQ(seen, labels);
+    EXPECT_GT(differ, 0);
+    if (rate == 1.0) {
+      EXPECT_EQ(labels, steps);
+    } else {
+      EXPECT_GT(labels, steps / 4);
+      EXPECT_LT(labels, 3 * steps / 4);
+    }
+  }
+  // dqn keeps no memory to hold them.
+  AgentConfig c = components_config();
+  c.expert_label_rate = 0.5;
+  EXPECT_THROW(DqnAgent(Algo::kDqn, c, 3, 9, 1), ConfigError);
+}
+
+TEST(Demonstrations, MarginLossAppliesToALabelledTransition) {
+  // A transition of the agent's own action with the teacher's label: the update's loss is
+  // TD plus lambda_E J toward the label, not toward the stored action.
+  const std::vector<float> x = {0.3f, -0.2f, 0.7f};
+  const std::uint8_t none[4] = {0, 0, 0, 0};
+  AgentConfig c = components_config();
+  c.head = "dueling";
+  c.demo_episodes = 0;
+  c.expert_label_rate = 0.5;
+  c.demo_loss_weight = 2.0;
+  DqnAgent agent(Algo::kUavnav, c, 3, 4, 1);
+  EXPECT_TRUE(agent.margin_active());
+  const auto q = q_values(agent, x);
+  // The label: the action with the lowest Q, so that J > 0; the agent played another.
+  const int label = static_cast<int>(std::min_element(q.begin(), q.end()) - q.begin());
+  const int played = (label + 1) % 4;
+  const float j0 = large_margin_loss(q, label, 0.8f, nullptr);
+  ASSERT_GT(j0, 0.0f);
+  DqnAgent unlabelled(Algo::kUavnav, c, 3, 4, 1);
+  agent.remember(x, played, 0.0, x, none, true, label);
+  unlabelled.remember(x, played, 0.0, x, none, true);
+  Batch batch(3, 1), plain(3, 1);
+  Rng rng(5), rng2(5);
+  agent.memory().sample(rng, 1, batch);
+  unlabelled.memory().sample(rng2, 1, plain);
+  EXPECT_EQ(batch.experts[0], label);
+  EXPECT_EQ(plain.experts[0], -1);
+  EXPECT_NEAR(agent.update(batch) - unlabelled.update(plain), 2.0 * j0, 1e-4 * (1 + j0));
+  // Without labels or demonstrations the margin never applies.
+  c.expert_label_rate = 0.0;
+  EXPECT_FALSE(DqnAgent(Algo::kUavnav, c, 3, 4, 1).margin_active());
+}
+
 std::vector<float> train_uavnav_toy(std::uint64_t seed, const std::string& head) {
   ToyGame game;
   AgentConfig c;

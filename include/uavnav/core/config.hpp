@@ -114,7 +114,16 @@ struct AgentConfig {
   int demo_episodes = 0;          // 0: none (the paper's Algorithm 1)
   double demo_margin = 0.8;       // l(a_E, a) for a != a_E, in reward units
   double demo_loss_weight = 1.0;  // lambda_E of the margin loss (0: TD on them only)
+  // DAgger-style labels (Ross et al. 2011): after the demonstrations, this share of the
+  // agent's own training steps is labelled with the planner's action at the state the agent
+  // reached; the same margin loss pulls Q(s, a_E) up there (0: none).
+  double expert_label_rate = 0.0;
 };
+
+// Whether training with `a` needs the planner as a teacher (demonstrations or labels).
+inline bool taught_by_planner(const AgentConfig& a) {
+  return a.demo_episodes > 0 || a.expert_label_rate > 0.0;
+}
 
 // The named agent `--algo uavnav` (section [agent_uavnav]): the combination of the
 // components above chosen on tuning seeds (docs/agents.md, "The uavnav agent").

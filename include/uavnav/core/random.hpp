@@ -31,6 +31,7 @@ enum class Stream : std::uint64_t {
   kNetworkInit = 5,
   kReplay = 6,
   kExploration = 7,
+  kExpertLabel = 8,  // which training steps the teacher labels (agent.expert_label_rate)
 };
 
 constexpr std::uint64_t derive_seed(std::uint64_t seed, Stream stream, std::uint64_t index = 0) {

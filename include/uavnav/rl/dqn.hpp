@@ -110,18 +110,19 @@ class DqnAgent {
   // Alg. 1 line 9: stores a (n-step) transition in M as is, with its bootstrap value under
   // theta^- (agent.target = max).
   void remember(std::span<const float> obs, int action, double reward,
-                std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
-                bool done);
+                std::span<const float> next_obs, std::span<const std::uint8_t> next_mask, bool done,
+                int expert = -1);
 
   // Alg. 1 lines 9-14: stores (s, a, R, s', mask(s'), done) -- with agent.n_step = n > 1 the
   // n-step transition (s_t, a_t, sum_{k<n} gamma^k R_{t+k}, s_{t+n}) once s_{t+n} is known, and
   // at the episode's end every pending one, with done; once learn_start_steps steps were
   // seen, draws a minibatch (dqn: the newest transition) and updates theta. Returns true when
   // an update happened, with its loss in *loss. An episode must end (done) before the next
-  // begins.
+  // begins. `expert`: the teacher's label of obs (agent.expert_label_rate; -1: none), stored
+  // with the transition; the margin loss applies to it once margin_active().
   bool observe(std::span<const float> obs, int action, double reward,
                std::span<const float> next_obs, std::span<const std::uint8_t> next_mask, bool done,
-               Rng& replay_rng, double* loss);
+               Rng& replay_rng, double* loss, int expert = -1);
 
   // One gradient step on `batch` (first batch.size columns): targets
   // y = R + gamma^n v, v = (1 - done) max_{a' valid in s'} Q(s', a'; theta^-) (eqs. 25-27, v
@@ -135,6 +136,9 @@ class DqnAgent {
   // Demonstrations (agent.demo_episodes): every transition stored so far is one, and stays in
   // M for good (ReplayMemory::keep_first); updates add the margin loss on them.
   void end_demonstrations();
+  // Whether updates add the margin loss on the transitions with an expert action: after the
+  // demonstrations (kept in M), or from the start with labels and no demonstrations.
+  bool margin_active() const;
 
   // v of eq. (25) for one next state under the current theta^- (0 when done).
   float bootstrap_value(std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
@@ -194,6 +198,7 @@ class DqnAgent {
   Eigen::MatrixXf pending_obs_;
   std::vector<int> pending_actions_;
   std::vector<double> pending_rewards_;
+  std::vector<int> pending_experts_;
   int pending_start_ = 0, pending_count_ = 0;
   std::vector<int> best_next_;  // double targets: a* per sample
   double beta_ = 1.0;

@@ -28,6 +28,7 @@ struct Batch {
   Eigen::VectorXf next_values;     // max_batch, bootstrap value v of each sample
   std::vector<std::uint8_t> done;  // max_batch
   std::vector<int> slots;          // max_batch, the memory slot of each sample
+  std::vector<int> experts;        // max_batch, the expert's action at s (-1: none)
   Eigen::VectorXf weights;         // max_batch, importance weights (prioritized draws only)
   bool weighted = false;           // weights apply
   int size = 0;                    // samples filled
@@ -45,9 +46,11 @@ class ReplayMemory {
   int next_index() const { return next_; }
 
   // Stores a transition, overwriting the oldest when full; returns its slot. Its bootstrap
-  // value is 0 until set_next_value().
+  // value is 0 until set_next_value(). `expert`: the expert's action at obs (a label of the
+  // agent's state), -1 for none; keep_first() sets the demonstrations' to their own.
   int push(std::span<const float> obs, int action, float reward, std::span<const float> next_obs,
-           std::span<const std::uint8_t> next_mask, bool done);
+           std::span<const std::uint8_t> next_mask, bool done, int expert = -1);
+  int expert_at(int slot) const { return experts_[slot]; }
   void set_next_value(int slot, float value) { next_values_[slot] = value; }
   // s' and mask(s') of a slot.
   std::span<const float> next_obs_at(int slot) const {
@@ -87,6 +90,7 @@ class ReplayMemory {
   Eigen::VectorXf& next_values() { return next_values_; }
   std::vector<std::uint8_t>& done() { return done_; }
   std::vector<std::uint8_t>& next_masks() { return next_masks_; }
+  std::vector<int>& experts() { return experts_; }
   const Eigen::MatrixXf& obs() const { return obs_; }
   const Eigen::MatrixXf& next_obs() const { return next_obs_; }
   const std::vector<int>& actions() const { return actions_; }
@@ -94,11 +98,13 @@ class ReplayMemory {
   const Eigen::VectorXf& next_values() const { return next_values_; }
   const std::vector<std::uint8_t>& done() const { return done_; }
   const std::vector<std::uint8_t>& next_masks() const { return next_masks_; }
+  const std::vector<int>& experts() const { return experts_; }
   // Restores the ring position after the storage was filled from a checkpoint.
   void set_position(int size, int next, int kept = 0);
 
   // Demonstrations (DQfD): slots 0..count-1, all the memory holds so far, are kept for good;
-  // once full, the ring cycles over count..capacity-1. Requires count == size() < capacity()
+  // once full, the ring cycles over count..capacity-1, and each is its own expert action
+  // (expert_at = its action). Requires count == size() < capacity()
   // before the first wrap (std::invalid_argument otherwise).
   void keep_first(int count);
   int kept() const { return kept_; }
@@ -115,6 +121,7 @@ class ReplayMemory {
   Eigen::VectorXf next_values_;
   std::vector<std::uint8_t> done_;
   std::vector<std::uint8_t> next_masks_;
+  std::vector<int> experts_;       // the expert's action per slot, -1: none
   std::unique_ptr<SumTree> tree_;  // per-slot priorities (floats held as doubles); null: uniform
   float max_priority_ = 1.0f;
 };

@@ -24,6 +24,7 @@ struct EpisodeStats {
   int updates = 0;
   int steps = 0;
   bool demonstration = false;  // played by the teacher (agent.demo_episodes)
+  int labels = 0;              // steps the teacher labelled (agent.expert_label_rate)
 };
 
 // Training produced a non-finite loss or weight. The message names the episode and the keys
@@ -35,8 +36,9 @@ class TrainingDiverged : public std::runtime_error {
 
 class Trainer {
  public:
-  // `teacher` plays the first agent.demo_episodes episodes (DQfD's demonstrations; it must
-  // choose within the agent's mask); required when that key is > 0, else unused.
+  // `teacher` plays the first agent.demo_episodes episodes (DQfD's demonstrations) and labels
+  // a share agent.expert_label_rate of the later steps (DAgger); it must choose within the
+  // agent's mask. Required when either key is > 0, else unused.
   Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed,
           env::Policy* teacher = nullptr);
 
