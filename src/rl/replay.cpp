@@ -34,6 +34,9 @@ ReplayMemory::ReplayMemory(int capacity, int obs_size, int num_actions)
 int ReplayMemory::push(std::span<const float> obs, int action, float reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                        bool done, int expert) {
+  if (expert < -1 || expert >= num_actions_) {
+    throw std::invalid_argument("ReplayMemory::push: expert action out of range");
+  }
   const int i = next_;
   std::copy(obs.begin(), obs.end(), obs_.col(i).data());
   std::copy(next_obs.begin(), next_obs.end(), next_obs_.col(i).data());

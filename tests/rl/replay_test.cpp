@@ -60,6 +60,32 @@ TEST(Replay, KeptDemonstrationsSurviveTheWrap) {
   EXPECT_EQ(m.kept(), 2);
 }
 
+TEST(Replay, ExpertActionsTravelWithTheirSlots) {
+  // A label is stored with its transition and gathered with it; keep_first makes each
+  // demonstration its own expert; an expert outside the actions is refused.
+  ReplayMemory m(4, 2, 3);
+  push_n(m, 0, 2);  // actions 0, 1, no expert
+  m.keep_first(2);
+  const std::vector<float> s = {9.0f, 0.0f};
+  const std::vector<std::uint8_t> mask(3, 1);
+  m.push(s, 1, 9.0f, s, mask, false, 2);  // slot 2: the agent played 1, the teacher says 2
+  m.push(s, 0, 8.0f, s, mask, false);     // slot 3: unlabelled
+  EXPECT_EQ(m.expert_at(0), 0);
+  EXPECT_EQ(m.expert_at(1), 1);
+  EXPECT_EQ(m.expert_at(2), 2);
+  EXPECT_EQ(m.actions()[2], 1);
+  EXPECT_EQ(m.expert_at(3), -1);
+  Batch b(2, 4);
+  for (int i = 0; i < 4; ++i) m.gather(i, 3 - i, b);
+  EXPECT_EQ(b.experts[0], -1);
+  EXPECT_EQ(b.experts[1], 2);
+  EXPECT_EQ(b.experts[3], 0);
+  m.push(s, 0, 7.0f, s, mask, false);  // wraps onto slot 2: its label goes with it
+  EXPECT_EQ(m.expert_at(2), -1);
+  EXPECT_THROW(m.push(s, 0, 0.0f, s, mask, false, 3), std::invalid_argument);
+  EXPECT_THROW(m.push(s, 0, 0.0f, s, mask, false, -2), std::invalid_argument);
+}
+
 TEST(Replay, SamplingIsUniformWithReplacement) {
   ReplayMemory m(200, 2, 3);
   push_n(m, 0, 4);  // only 4 stored: samples come from those
