@@ -156,11 +156,8 @@ bool AgentState::is_legal(int joint_action) const {
 double AgentState::apply_action(int joint_action) {
   const bool coverage = view_.shaping == Shaping::kCoverage;
   const int before = coverage ? base_->uncovered_points() : 0;
-  double reward = base_->apply_action(joint_action);
-  if (coverage) reward = coverage_shaped_reward(*base_, reward, before);
-  if (view_.aoi_miss_ee_weight != 0.0)
-    reward += aoi_miss_ee_credit(*base_, view_.aoi_miss_ee_weight);
-  return reward;
+  const double reward = base_->apply_action(joint_action);
+  return training_reward(*base_, reward, coverage, before, view_.aoi_miss_ee_weight);
 }
 
 std::unique_ptr<State> AgentState::clone() const {

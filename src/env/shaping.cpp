@@ -19,14 +19,19 @@ double aoi_miss_ee_credit(const UavState& state, double weight) {
   return weight * state.game().config().mdp.alpha1 * r.normalised_ee;
 }
 
+double training_reward(const UavState& state, double reward, bool coverage_shaping,
+                       int uncovered_before, double aoi_miss_ee_weight) {
+  if (coverage_shaping) reward = coverage_shaped_reward(state, reward, uncovered_before);
+  // Only when set: adding a credit of 0 could turn a -0.0 reward into +0.0.
+  if (aoi_miss_ee_weight != 0.0) reward += aoi_miss_ee_credit(state, aoi_miss_ee_weight);
+  return reward;
+}
+
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
                        int uncovered_before, UavState& scratch, double aoi_miss_ee_weight) {
   scratch.copy_from(state);
-  double reward = scratch.apply_action(action);
-  if (coverage_shaping) reward = coverage_shaped_reward(scratch, reward, uncovered_before);
-  // Only when set: adding a credit of 0 could turn a -0.0 reward into +0.0.
-  if (aoi_miss_ee_weight != 0.0) reward += aoi_miss_ee_credit(scratch, aoi_miss_ee_weight);
-  return reward;
+  const double reward = scratch.apply_action(action);
+  return training_reward(scratch, reward, coverage_shaping, uncovered_before, aoi_miss_ee_weight);
 }
 
 }  // namespace uavnav::env

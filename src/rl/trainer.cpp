@@ -47,7 +47,11 @@ EpisodeStats Trainer::run_episode(int episode) {
     // Alg. 1 line 8, or the teacher's move (which must be in the agent's set).
     const int a = stats.demonstration ? teacher_->select_action(*state_)
                                       : agent_.select_action(obs_, mask_, stats.epsilon, explore);
-    if (a < 0 || a >= static_cast<int>(mask_.size()) || mask_[static_cast<std::size_t>(a)] == 0) {
+    const auto in_agents_set = [&](int x) {
+      return x >= 0 && x < static_cast<int>(mask_.size()) &&
+             mask_[static_cast<std::size_t>(x)] != 0;
+    };
+    if (!in_agents_set(a)) {
       throw std::logic_error("Trainer: the teacher chose an action outside the agent's set");
     }
     int expert = -1;  // a demonstration is its own expert action (end_demonstrations)
@@ -55,8 +59,7 @@ EpisodeStats Trainer::run_episode(int episode) {
       // A fresh search from this state: the teacher's plan of an earlier label does not apply.
       teacher_->begin_episode(episode_seed);
       expert = teacher_->select_action(*state_);
-      if (expert < 0 || expert >= static_cast<int>(mask_.size()) ||
-          mask_[static_cast<std::size_t>(expert)] == 0) {
+      if (!in_agents_set(expert)) {
         throw std::logic_error("Trainer: the teacher's label is outside the agent's set");
       }
       ++stats.labels;

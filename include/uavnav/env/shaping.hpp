@@ -21,11 +21,17 @@ double coverage_shaped_reward(const UavState& state, double reward, int uncovere
 // too (docs/model.md); this gives a learner the same second objective as a scalar.
 double aoi_miss_ee_credit(const UavState& state, double weight);
 
+// The training reward of the slot `state` has just played, whose eq. (19) reward was
+// `reward`: coverage-shaped when `coverage_shaping` (uncovered_before as above), plus
+// aoi_miss_ee_credit(aoi_miss_ee_weight) when that weight is not 0. What an agent is paid
+// (AgentState::apply_action) and what a one-slot lookahead sees (one_step_reward).
+double training_reward(const UavState& state, double reward, bool coverage_shaping,
+                       int uncovered_before, double aoi_miss_ee_weight);
+
 // One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
 // of the same game) becomes `state` with the legal joint action `action` played, and the
-// slot's reward is returned, coverage-shaped when `coverage_shaping` (uncovered_before:
-// state.uncovered_points(), passed so a caller trying every action counts it once), plus
-// aoi_miss_ee_credit(aoi_miss_ee_weight) when that weight is not 0.
+// slot's training_reward is returned (uncovered_before: state.uncovered_points(), passed so a
+// caller trying every action counts it once).
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
                        int uncovered_before, UavState& scratch, double aoi_miss_ee_weight = 0.0);
 
