@@ -35,13 +35,27 @@ add_library(uavnav_build_flags INTERFACE)
 target_compile_options(uavnav_build_flags INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${UAVNAV_WERROR}>:-Werror>)
 if(UAVNAV_SANITIZE)
-  # -O1: cheaper to compile than -O3 on a 2-core CI machine; fast enough to run the suite.
   # -Wmaybe-uninitialized: GCC's analysis gives false positives under -fsanitize (std::regex,
   # std::function internals), so with UAVNAV_WERROR it would fail on library code we do not own.
-  target_compile_options(uavnav_build_flags INTERFACE -O1 -fsanitize=address,undefined
+  target_compile_options(uavnav_build_flags INTERFACE -O0 -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=all
                          -Wno-maybe-uninitialized)
   target_link_options(uavnav_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Optimisation by role, for the compile time of a 2-core CI machine; results do not depend on
+# the level (strict IEEE arithmetic, no fused multiply-add; the goldens check it).
+# - The hot paths (channel, energy, env, rl: the step, the planner, the update) keep the
+#   build type's level; under the sanitizers they get -O1, and everything else -O0, since the
+#   instrumented -O1 takes about three times as long to compile as -O0.
+# - Glue (the command's argument parsing, the test programs) gets -O1 in a release build.
+add_library(uavnav_hot_path_flags INTERFACE)
+if(UAVNAV_SANITIZE)
+  target_compile_options(uavnav_hot_path_flags INTERFACE -O1)
+endif()
+add_library(uavnav_glue_flags INTERFACE)
+if(NOT UAVNAV_SANITIZE AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(uavnav_glue_flags INTERFACE -O1)
 endif()
 
 # One static library per layer, each linking only the layers below it (docs/architecture.md):
@@ -68,12 +82,15 @@ target_link_libraries(uavnav_core PUBLIC nlohmann_json::nlohmann_json
                                   PRIVATE tomlplusplus::tomlplusplus)
 
 uavnav_layer(channel)
+target_link_libraries(uavnav_channel PRIVATE $<BUILD_INTERFACE:uavnav_hot_path_flags>)
 target_link_libraries(uavnav_channel PUBLIC uavnav_core)
 uavnav_layer(energy)
+target_link_libraries(uavnav_energy PRIVATE $<BUILD_INTERFACE:uavnav_hot_path_flags>)
 target_link_libraries(uavnav_energy PUBLIC uavnav_core)
 uavnav_layer(scenario)
 target_link_libraries(uavnav_scenario PUBLIC uavnav_core)
 uavnav_layer(env)
+target_link_libraries(uavnav_env PRIVATE $<BUILD_INTERFACE:uavnav_hot_path_flags>)
 # The episode gain table's kernels (src/env/simd/gain_table.hpp) give the same bits at every
 # level: no fused multiply-add in them nor in the step; the AVX-512F one runs only on such CPUs.
 set(uavnav_env_dir ${PROJECT_SOURCE_DIR}/src/env)
@@ -87,6 +104,7 @@ endif()
 target_link_libraries(uavnav_env PUBLIC uavnav_scenario PRIVATE uavnav_channel uavnav_energy)
 
 uavnav_layer(rl)
+target_link_libraries(uavnav_rl PRIVATE $<BUILD_INTERFACE:uavnav_hot_path_flags>)
 # Public: rl's headers hold Eigen matrices (the networks and the replay memory).
 target_link_libraries(uavnav_rl PUBLIC uavnav_env Eigen3::Eigen)
 target_compile_definitions(uavnav_rl PUBLIC EIGEN_MPL2_ONLY)
@@ -107,6 +125,7 @@ uavnav_layer(experiments)
 target_link_libraries(uavnav_experiments PUBLIC uavnav_rl
                       PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_definitions(uavnav_experiments PRIVATE UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(uavnav_experiments PRIVATE <nlohmann/json.hpp> <string> <vector>)
 if(MPI_CXX_FOUND)
   target_link_libraries(uavnav_experiments PRIVATE MPI::MPI_CXX)
   target_compile_definitions(uavnav_experiments PRIVATE UAVNAV_HAVE_MPI=1)
@@ -122,7 +141,8 @@ target_link_libraries(uavnav_lib INTERFACE uavnav_experiments uavnav_rl uavnav_e
 
 file(GLOB UAVNAV_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(uavnav ${UAVNAV_APP_SOURCES})
-target_link_libraries(uavnav PRIVATE uavnav_lib CLI11::CLI11)
+target_link_libraries(uavnav PRIVATE uavnav_lib CLI11::CLI11 uavnav_glue_flags)
+target_precompile_headers(uavnav PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <string> <vector>)
 
 # Install: the libraries and headers as a CMake package (find_package(uavnav)), the command,
 # and its data (experiment files, plotting script) in share/uavnav, where the command finds

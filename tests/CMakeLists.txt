@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB_RECURSE UAVNAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER UAVNAV_TEST_SOURCES EXCLUDE REGEX "/long/")
 add_executable(uavnav_tests ${UAVNAV_TEST_SOURCES})
-target_link_libraries(uavnav_tests PRIVATE uavnav_lib GTest::gtest_main)
+target_link_libraries(uavnav_tests PRIVATE uavnav_lib GTest::gtest_main uavnav_glue_flags)
 target_include_directories(uavnav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)  # private kernel headers (env/simd)
 target_compile_definitions(uavnav_tests PRIVATE
@@ -13,13 +13,16 @@ target_compile_definitions(uavnav_tests PRIVATE
   UAVNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   UAVNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(uavnav_tests uavnav)
+# Headers nearly every test parses; precompiled once instead of in each of the test files.
+target_precompile_headers(uavnav_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem>
+                          <string> <vector>)
 gtest_discover_tests(uavnav_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Long reproductions: label "long", not in the default suite (ctest -L long runs them).
 file(GLOB UAVNAV_LONG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/long/*_test.cpp)
 if(UAVNAV_LONG_TEST_SOURCES)
   add_executable(uavnav_long_tests ${UAVNAV_LONG_TEST_SOURCES})
-  target_link_libraries(uavnav_long_tests PRIVATE uavnav_lib GTest::gtest_main)
+  target_link_libraries(uavnav_long_tests PRIVATE uavnav_lib GTest::gtest_main uavnav_glue_flags)
   target_compile_definitions(uavnav_long_tests PRIVATE UAVNAV_CLI_PATH="$<TARGET_FILE:uavnav>")
   gtest_discover_tests(uavnav_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 3600)
 endif()
