@@ -89,6 +89,9 @@ def main():
     ap.add_argument("--agents", nargs="+", default=list(AGENTS))
     ap.add_argument("--baselines", nargs="+", default=list(BASELINES),
                     help="policies of `uavnav simulate`; planner gives the gap to the planner")
+    ap.add_argument("--reuse-models", action="store_true",
+                    help="evaluate OUT/ALGO-SEED when it already holds a trained model (trained "
+                         "earlier with the same settings) instead of training it again")
     ap.add_argument("--from-json", nargs="+", default=[], metavar="FILE",
                     help="print the tables of earlier runs (agents.json files, e.g. of seed "
                          "ranges run in parallel) instead of running anything")
@@ -113,9 +116,10 @@ def main():
     for seed in args.seeds:
         for algo in args.agents:
             model = out / f"{algo}-{seed}"
-            subprocess.run([args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
-                            str(model), "--quiet"] + common, check=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            if not (args.reuse_models and (model / "model.uavnav").is_file()):
+                subprocess.run([args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
+                                str(model), "--quiet"] + common, check=True,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             timing[f"{algo}-{seed}"] = json.loads((model / "timing.json").read_text())["wall_s"]
             r = run_json([args.uavnav, "evaluate", "--model", str(model), "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"])

@@ -35,5 +35,7 @@ if(NOT UAVNAV_SANITIZE)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_test
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/package_test.cmake)
-  set_tests_properties(Package.InstallMoveFindPackageAndReproduce PROPERTIES TIMEOUT 600)
+  # COST: the longest test (a whole consumer build) starts first, not last, in a fresh build
+  # whose ctest has no timings yet.
+  set_tests_properties(Package.InstallMoveFindPackageAndReproduce PROPERTIES TIMEOUT 600 COST 1000)
 endif()
