@@ -56,6 +56,11 @@ def print_tables(rows, seeds, agents, baselines, timing):
     print("|---|---|" + "---|" * (len(METRICS) + 2))
     for agent in agents:
         for base in baselines:
+            missing = [s for s in seeds if (s, agent) not in by or (s, base) not in by]
+            if missing:
+                print(f"agents_table: no paired rows of {agent} and {base} for seeds "
+                      f"{missing}; add the files that hold them to --from-json", file=sys.stderr)
+                sys.exit(2)
             cells = []
             for k, _, d in METRICS:
                 sign = -1.0 if k == "mean_aoi" else 1.0
