@@ -22,6 +22,7 @@ struct TrainArgs {
   std::string out;
   bool resume = false;
   int checkpoint_every = 0;
+  int threads = 0;
   bool quiet = false;
   ConfigOptions config;
 };
@@ -35,6 +36,7 @@ void run_train(const TrainArgs& args) {
   o.out_dir = args.out;
   o.resume = args.resume;
   o.checkpoint_every = args.checkpoint_every;
+  o.threads = args.threads;
   o.log = args.quiet ? nullptr : &std::cerr;
   o.progress_bar = isatty(fileno(stderr)) != 0;
   const experiments::TrainResult r = experiments::train(o);
@@ -75,6 +77,12 @@ void register_agent_commands(CLI::App& app) {
       ->add_option("--checkpoint-every", t->checkpoint_every,
                    "episodes between checkpoints; 0 = auto: 25, or episodes / 4 when more")
       ->check(CLI::Range(0, 100000000))
+      ->capture_default_str();
+  train
+      ->add_option("--threads", t->threads,
+                   "threads for the planner's demonstration episodes (agent.demo_episodes); "
+                   "0 = all cores; the trained model does not depend on it")
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   train->add_flag("--quiet", t->quiet, "no progress output");
   add_config_options(train, t->config);

@@ -3,6 +3,7 @@
 // Model directories are in model_dir.cpp, `uavnav evaluate` in evaluate.cpp.
 #include "uavnav/experiments/train.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
@@ -11,10 +12,10 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
-#include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
+#include "uavnav/experiments/demonstrations.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/trainer.hpp"
 
@@ -96,8 +97,21 @@ std::string join(const std::vector<std::string>& lines) {
 
 }  // namespace
 
+namespace {
+// The planner as the teacher, with the seeds of the demonstration episodes.
+std::unique_ptr<env::Policy> make_teacher(const env::UavGame& game, const AgentConfig& config,
+                                          std::uint64_t seed, int threads) {
+  if (!taught_by_planner(config)) return nullptr;
+  std::vector<std::uint64_t> seeds;
+  for (int e = 0; e < std::min(config.demo_episodes, config.train_episodes); ++e) {
+    seeds.push_back(rl::training_episode_seed(seed, e));
+  }
+  return std::make_unique<DemonstrationTeacher>(game, std::move(seeds), threads);
+}
+}  // namespace
+
 AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, int episodes,
-                             std::uint64_t seed)
+                             std::uint64_t seed, int threads)
     : config_([&] {
         AgentConfig c = rl::agent_config(game.config(), rl::parse_algo(algo));
         c.train_episodes = episodes;
@@ -108,7 +122,7 @@ AgentTraining::AgentTraining(const env::UavGame& game, const std::string& algo, 
       agent_(rl::parse_algo(algo), config_, agent_game_.observation_size(),
              game.num_distinct_actions(), seed, agent_game_.action_factors(),
              agent_game_.action_prior_offset()),
-      teacher_(taught_by_planner(config_) ? env::make_planner(game) : nullptr),
+      teacher_(make_teacher(game, config_, seed, threads)),
       trainer_(agent_game_, agent_, seed, teacher_.get()) {}
 
 const env::UavState& AgentTraining::state() const {
@@ -137,7 +151,8 @@ TrainResult train(const TrainOptions& o) {
   const DirectoryLock lock(o.out_dir);  // one writer per model directory
   remove_stale_temp_files(o.out_dir);
   const env::UavGame game(config, o.seed);
-  AgentTraining training(game, o.algo, episodes, o.seed);
+  if (o.threads < 0) throw ConfigError("--threads must be >= 0 (0: all cores)");
+  AgentTraining training(game, o.algo, episodes, o.seed, o.threads);
   rl::DqnAgent& agent = training.agent();
   rl::ModelMeta meta;
   meta.algo = rl::algo_name(algo);

@@ -8,12 +8,16 @@
 
 namespace uavnav::rl {
 
+std::uint64_t training_episode_seed(std::uint64_t seed, int episode) {
+  return derive_seed(seed, Stream::kTrainEpisode, static_cast<std::uint64_t>(episode));
+}
+
 Trainer::Trainer(const env::Game& game, DqnAgent& agent, std::uint64_t seed, env::Policy* teacher)
     : game_(game),
       agent_(agent),
       seed_(seed),
       teacher_(teacher),
-      state_(game.new_initial_state(derive_seed(seed, Stream::kTrainEpisode, 0))),
+      state_(game.new_initial_state(training_episode_seed(seed, 0))),
       obs_(game.observation_size()),
       next_obs_(game.observation_size()),
       mask_(game.num_distinct_actions()),
@@ -32,7 +36,7 @@ EpisodeStats Trainer::run_episode(int episode) {
   stats.episode = episode;
   stats.epsilon = epsilon_at(agent_.config(), episode);
   agent_.begin_episode(episode);
-  const std::uint64_t episode_seed = derive_seed(seed_, Stream::kTrainEpisode, e);
+  const std::uint64_t episode_seed = training_episode_seed(seed_, episode);
   const int demo_episodes = agent_.config().demo_episodes;
   stats.demonstration = episode < demo_episodes;
   if (stats.demonstration) teacher_->begin_episode(episode_seed);

@@ -112,6 +112,32 @@ TEST(Train, ResumedRunEndsWithTheSameModel) {
   }
 }
 
+TEST(Train, DemonstrationsPlayedAheadOnThreadsGiveTheSameBytes) {
+  // The planner's demonstrations are played ahead (DemonstrationTeacher): on 1 or 3 threads,
+  // and resumed in the middle of them, the run's bytes are the same.
+  const auto one = temp_dir("demo_threads_1"), three = temp_dir("demo_threads_3"),
+             parts = temp_dir("demo_threads_parts");
+  const auto run = [](const fs::path& dir, int threads, int stop_after, bool resume) {
+    TrainOptions o = options(dir, "uavnav", 6);
+    o.config.agent_uavnav.demo_episodes = 4;
+    o.threads = threads;
+    o.stop_after = stop_after;
+    o.resume = resume;
+    return train(o);
+  };
+  run(one, 1, -1, false);
+  run(three, 3, -1, false);
+  EXPECT_FALSE(run(parts, 3, 2, false).finished);  // checkpoint at 2, inside the demonstrations
+  EXPECT_EQ(run(parts, 2, -1, true).resumed_from, 2);
+  for (const char* f : {kModelFile, kTrainingCsv, kCheckpointFile}) {
+    EXPECT_EQ(slurp(one / f), slurp(three / f)) << f;
+    EXPECT_EQ(slurp(one / f), slurp(parts / f)) << f;
+  }
+  TrainOptions bad = options(temp_dir("demo_threads_bad"), "uavnav", 2);
+  bad.threads = -1;
+  EXPECT_THROW(train(bad), ConfigError);
+}
+
 TEST(Train, ModelPolicyAndEvaluation) {
   const auto dir = temp_dir("policy");
   train(options(dir, "dqn-replay", 3));

@@ -38,8 +38,10 @@ inline constexpr const char* kTimingJson = "timing.json";  // wall-clock (not re
 // changes the config.
 class AgentTraining {
  public:
-  AgentTraining(const env::UavGame& game, const std::string& algo, int episodes,
-                std::uint64_t seed);
+  // `threads`: for the planner's demonstration episodes (DemonstrationTeacher); 0 = all
+  // cores. The trained bits do not depend on it.
+  AgentTraining(const env::UavGame& game, const std::string& algo, int episodes, std::uint64_t seed,
+                int threads = 1);
   AgentTraining(const AgentTraining&) = delete;
   AgentTraining& operator=(const AgentTraining&) = delete;
 
@@ -56,7 +58,9 @@ class AgentTraining {
   env::AgentView view_;
   env::AgentGame agent_game_;
   rl::DqnAgent agent_;
-  std::unique_ptr<env::Policy> teacher_;  // agent.demo_episodes > 0: the planner
+  // The planner, when agent.demo_episodes or agent.expert_label_rate > 0 (a
+  // DemonstrationTeacher), else none.
+  std::unique_ptr<env::Policy> teacher_;
   rl::Trainer trainer_;
 };
 
@@ -69,6 +73,7 @@ struct TrainOptions {
   bool resume = false;          // continue from out_dir/checkpoint.uavnav when present
   int checkpoint_every = 0;     // episodes between checkpoints (and at the end); 0: auto
   int stop_after = -1;          // stop after this many episodes in this call (tests)
+  int threads = 0;              // for the demonstrations (AgentTraining); 0: all cores
   std::ostream* log = nullptr;  // progress; nullptr: silent
   bool progress_bar = false;    // a bar redrawn in place (a terminal), else plain lines
 };

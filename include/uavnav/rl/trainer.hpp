@@ -60,6 +60,10 @@ class Trainer {
   std::vector<std::uint8_t> mask_, next_mask_;
 };
 
+// The environment seed of training episode `episode` of the run seeded `seed`
+// (Stream::kTrainEpisode): what Trainer::run_episode resets to and the teacher begins with.
+std::uint64_t training_episode_seed(std::uint64_t seed, int episode);
+
 // Average undiscounted return of the greedy policy of `agent` over `episodes` episodes of
 // `game` seeded derive_seed(seed, stream, k).
 double greedy_return(const env::Game& game, DqnAgent& agent, int episodes, std::uint64_t seed,

@@ -1,0 +1,83 @@
+#include "uavnav/experiments/demonstrations.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <stdexcept>
+#include <thread>
+
+#include "uavnav/env/planner.hpp"
+#include "uavnav/env/uav_env.hpp"
+
+namespace uavnav::experiments {
+
+DemonstrationTeacher::DemonstrationTeacher(const env::UavGame& game,
+                                           std::vector<std::uint64_t> episode_seeds, int threads)
+    : game_(game),
+      seeds_(std::move(episode_seeds)),
+      threads_(threads > 0 ? threads
+                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      live_(env::make_planner(game)),
+      actions_(seeds_.size()) {}
+
+DemonstrationTeacher::~DemonstrationTeacher() = default;
+
+std::string DemonstrationTeacher::name() const { return live_->name(); }
+
+void DemonstrationTeacher::play_from(std::size_t first) {
+  const std::size_t n = seeds_.size();
+  const int threads = static_cast<int>(std::min<std::size_t>(threads_, n - first));
+  std::atomic<std::size_t> next{first};
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  const auto worker = [&](int w) {
+    try {
+      const std::unique_ptr<env::Policy> planner = env::make_planner(game_);
+      const std::unique_ptr<env::UavState> state = game_.new_state(seeds_[first]);
+      for (std::size_t k; (k = next.fetch_add(1)) < n;) {
+        game_.reset(*state, seeds_[k]);
+        planner->begin_episode(seeds_[k]);
+        std::vector<int>& line = actions_[k];  // this thread's alone
+        while (!state->is_terminal()) {
+          const int action = planner->select_action(*state);
+          line.push_back(action);
+          state->apply_action(action);
+        }
+      }
+    } catch (...) {
+      errors[static_cast<std::size_t>(w)] = std::current_exception();
+      next = n;  // the other threads stop after their episode
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(worker, w);
+  worker(0);
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  played_ += static_cast<int>(n - first);
+}
+
+void DemonstrationTeacher::begin_episode(std::uint64_t episode_seed) {
+  const auto it = std::find(seeds_.begin(), seeds_.end(), episode_seed);
+  if (it == seeds_.end()) {
+    current_ = nullptr;
+    live_->begin_episode(episode_seed);
+    return;
+  }
+  const auto k = static_cast<std::size_t>(it - seeds_.begin());
+  // Played ahead from the first demonstration that begins (a resumed run skips the earlier).
+  if (actions_[k].empty()) play_from(k);
+  current_ = &actions_[k];
+  next_ = 0;
+}
+
+int DemonstrationTeacher::select_action(const env::State& state) {
+  if (current_ == nullptr) return live_->select_action(state);
+  if (next_ >= current_->size() || state.time_slot() != static_cast<int>(next_)) {
+    throw std::logic_error(
+        "DemonstrationTeacher: the state is not the next one of the demonstration played ahead");
+  }
+  return (*current_)[next_++];
+}
+
+}  // namespace uavnav::experiments
