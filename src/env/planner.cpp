@@ -98,20 +98,33 @@ double RolloutPlanner::rollout(const UavState& from, int first, bool record) {
   return finish(depth > 0 ? depth - 1 : 0, record, reward);
 }
 
-double RolloutPlanner::search_rollout(const UavState& state) {
+double RolloutPlanner::search_rollout(const UavState& state, int known_action,
+                                      double known_return) {
   std::size_t count = candidates_.size();
   if (options_.candidates > 0) count = std::min<std::size_t>(count, options_.candidates);
-  std::size_t best = 0;
   double best_return = 0.0;
+  int rollouts = 0;
   for (std::size_t k = 0; k < count; ++k) {
-    const double value = rollout(state, candidates_[k].action, false);
+    const int first = candidates_[k].action;
+    const bool known = first == known_action;
+    // The known line's return is the rollout's, summed in the same order (see select_action).
+    const double value = known ? known_return : rollout(state, first, true);
+    rollouts += known ? 0 : 1;
     if (k == 0 || value > best_return) {  // ties: the base policy's order
-      best = k;
       best_return = value;
+      if (known) {
+        const auto from = static_cast<std::ptrdiff_t>(state.time_slot() - plan_start_);
+        best_actions_.assign(plan_.begin() + from, plan_.end());
+        best_rewards_.assign(plan_rewards_.begin() + from, plan_rewards_.end());
+      } else {
+        std::swap(best_actions_, line_actions_);  // the recorded line: no second rollout
+        std::swap(best_rewards_, line_rewards_);
+      }
     }
   }
-  last_rollouts_ = static_cast<int>(count);
-  rollout(state, candidates_[best].action, true);  // the winner once more, recorded
+  last_rollouts_ = rollouts;
+  std::swap(line_actions_, best_actions_);
+  std::swap(line_rewards_, best_rewards_);
   return best_return;
 }
 
@@ -236,8 +249,15 @@ int RolloutPlanner::select_action(const State& state) {
       plan_tail += plan_rewards_[k];
     }
   }
-  const double best_return =
-      options_.method == PlannerMethod::kMcts ? search_mcts(*uav) : search_rollout(*uav);
+  // The plan's line from here is the rollout of its action at this slot (the base policy from
+  // the same state, to the end), so search_rollout need not play it again; not with random
+  // ties, whose stream depends on the slot of the rollout.
+  const int known_action = have_plan && options_.base.tie_break != TieBreak::kRandom
+                               ? plan_[static_cast<std::size_t>(t - plan_start_)]
+                               : -1;
+  const double best_return = options_.method == PlannerMethod::kMcts
+                                 ? search_mcts(*uav)
+                                 : search_rollout(*uav, known_action, plan_tail);
   if (!full_depth) {
     last_planned_return_ = best_return;
     return line_actions_.front();

@@ -30,7 +30,8 @@ double training_reward(const UavState& state, double reward, bool coverage_shapi
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,
                        int uncovered_before, UavState& scratch, double aoi_miss_ee_weight) {
   scratch.copy_from(state);
-  const double reward = scratch.apply_action(action);
+  // Unchecked: every caller tries the actions of a mask of `state` (legal by construction).
+  const double reward = scratch.apply_legal_action(action);
   return training_reward(scratch, reward, coverage_shaping, uncovered_before, aoi_miss_ee_weight);
 }
 

@@ -620,7 +620,7 @@ void UavState::safe_actions_mask(std::span<std::uint8_t> mask) const {
   legal_actions_mask(mask);
   bool any = false;
   for (std::size_t a = 0; a < mask.size(); ++a) {
-    if (mask[a] != 0 && would_violate_trajectory(static_cast<int>(a))) mask[a] = 2;
+    if (mask[a] != 0 && violates_trajectory(static_cast<int>(a))) mask[a] = 2;
     any = any || mask[a] == 1;
   }
   // Keep the moves that respect (15); when none does, every legal move.
@@ -629,6 +629,10 @@ void UavState::safe_actions_mask(std::span<std::uint8_t> mask) const {
 
 bool UavState::would_violate_trajectory(int joint_action) const {
   if (!is_legal(joint_action)) throw std::invalid_argument("would_violate_trajectory: illegal");
+  return violates_trajectory(joint_action);
+}
+
+bool UavState::violates_trajectory(int joint_action) const {
   const UavGame& g = *game_;
   const int U = g.num_uavs_;
   const int* digit = &g.action_digit_[joint_action * U];

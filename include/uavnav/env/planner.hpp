@@ -74,7 +74,9 @@ class RolloutPlanner : public Policy {
   // Copies `from` into sim_, plays `first`, then finish(); returns the return from `from`.
   double rollout(const UavState& from, int first, bool record);
   // The searches: the best return found from `state`; with the best line in line_*.
-  double search_rollout(const UavState& state);
+  // search_rollout takes the line of `known_action` (if a candidate) as the plan's tail from
+  // this slot, of return `known_return`, instead of rolling it out.
+  double search_rollout(const UavState& state, int known_action, double known_return);
   double search_mcts(const UavState& state);
 
   PlannerOptions options_;
@@ -85,6 +87,8 @@ class RolloutPlanner : public Policy {
   std::vector<Candidate> candidates_;
   std::vector<int> line_actions_;
   std::vector<double> line_rewards_;
+  std::vector<int> best_actions_;  // search_rollout: the best line so far
+  std::vector<double> best_rewards_;
   // mcts: the tree of this decision and the states of its nodes (storage reused).
   std::vector<Node> nodes_;
   std::vector<std::unique_ptr<UavState>> node_states_;

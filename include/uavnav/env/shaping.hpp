@@ -29,7 +29,8 @@ double training_reward(const UavState& state, double reward, bool coverage_shapi
                        int uncovered_before, double aoi_miss_ee_weight);
 
 // One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
-// of the same game) becomes `state` with the legal joint action `action` played, and the
+// of the same game) becomes `state` with the legal joint action `action` played (not checked:
+// an action of state.legal_actions_mask or safe_actions_mask), and the
 // slot's training_reward is returned (uncovered_before: state.uncovered_points(), passed so a
 // caller trying every action counts it once).
 double one_step_reward(const UavState& state, int action, bool coverage_shaping,

@@ -261,6 +261,8 @@ class UavState final : public State {
 
  private:
   friend class UavGame;
+  // would_violate_trajectory of an action known to be legal (safe_actions_mask's loop).
+  bool violates_trajectory(int legal_joint_action) const;
   struct Episode;  // immutable per-episode data, shared by clones
   void reset_from(std::shared_ptr<const Episode> episode);
   // The phases of apply_action, in order (docs/model.md, "One slot").
