@@ -78,7 +78,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/include/uavn
                @ONLY)
 
 uavnav_layer(core)
-target_link_libraries(uavnav_core PUBLIC nlohmann_json::nlohmann_json
+target_link_libraries(uavnav_core PUBLIC nlohmann_json::nlohmann_json Threads::Threads
                                   PRIVATE tomlplusplus::tomlplusplus)
 
 uavnav_layer(channel)

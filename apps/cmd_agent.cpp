@@ -50,6 +50,7 @@ struct EvaluateArgs {
   std::uint64_t seed = 1;
   bool json = false;
   std::string gap = "none";
+  int threads = 0;
 };
 
 }  // namespace
@@ -78,12 +79,8 @@ void register_agent_commands(CLI::App& app) {
                    "episodes between checkpoints; 0 = auto: 25, or episodes / 4 when more")
       ->check(CLI::Range(0, 100000000))
       ->capture_default_str();
-  train
-      ->add_option("--threads", t->threads,
-                   "threads for the planner's demonstration episodes (agent.demo_episodes); "
-                   "0 = all cores; the trained model does not depend on it")
-      ->check(CLI::Range(0, 4096))
-      ->capture_default_str();
+  add_threads_option(train, t->threads,
+                     "the planner's demonstration episodes (agent.demo_episodes)");
   train->add_flag("--quiet", t->quiet, "no progress output");
   add_config_options(train, t->config);
   train->callback([t] { run_train(*t); });
@@ -100,9 +97,10 @@ void register_agent_commands(CLI::App& app) {
   add_seed_option(evaluate, e->seed, "test seed (test episodes are disjoint from training)");
   evaluate->add_flag("--json", e->json, "print JSON instead of a table");
   add_gap_option(evaluate, e->gap);
+  add_threads_option(evaluate, e->threads, "the test episodes (and the --gap references')");
   evaluate->callback([e] {
     const experiments::EvaluateReport r = experiments::evaluate(
-        e->model, e->episodes, e->seed, experiments::parse_gap_references(e->gap));
+        e->model, e->episodes, e->seed, experiments::parse_gap_references(e->gap), e->threads);
     std::cout << (e->json ? experiments::evaluate_report_json(r)
                           : experiments::evaluate_report_table(r));
   });

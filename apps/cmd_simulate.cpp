@@ -20,6 +20,7 @@ struct SimulateArgs {
   bool json = false;
   bool playthrough = false;
   std::string gap = "none";
+  int threads = 0;
   ConfigOptions config;
 };
 
@@ -29,8 +30,9 @@ void run_simulate(const SimulateArgs& args) {
     std::cout << experiments::playthrough_text(config, args.policy, args.episodes, args.seed);
     return;
   }
-  const experiments::SimulateReport report = experiments::simulate(
-      config, args.policy, args.episodes, args.seed, experiments::parse_gap_references(args.gap));
+  const experiments::SimulateReport report =
+      experiments::simulate(config, args.policy, args.episodes, args.seed,
+                            experiments::parse_gap_references(args.gap), args.threads);
   std::cout << (args.json ? experiments::simulate_report_json(report)
                           : experiments::simulate_report_table(report));
 }
@@ -54,6 +56,8 @@ void register_simulate_command(CLI::App& app) {
   add_seed_option(cmd, args->seed, "run seed (graph and test episodes derive from it)");
   cmd->add_flag("--json", args->json, "print JSON instead of a table");
   add_gap_option(cmd, args->gap);
+  add_threads_option(cmd, args->threads,
+                     "the test episodes (and the --gap references'; not --playthrough)");
   cmd->add_flag("--playthrough", args->playthrough,
                 "print every slot (action, observation hash, reward, metrics) as CSV instead");
   add_config_options(cmd, args->config);

@@ -37,6 +37,14 @@ CLI::Option* add_gap_option(CLI::App* command, std::string& gap) {
       ->capture_default_str();
 }
 
+CLI::Option* add_threads_option(CLI::App* command, int& threads, const std::string& what) {
+  return command
+      ->add_option("--threads", threads,
+                   "threads for " + what + "; 0 = all cores; the output does not depend on it")
+      ->check(CLI::Range(0, 4096))
+      ->capture_default_str();
+}
+
 CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help) {
   const CLI::Validator digits(
       [](std::string& text) -> std::string {

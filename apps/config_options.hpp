@@ -32,4 +32,7 @@ CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::
 // `--gap none|planner|oracle|planner,oracle` (experiments::parse_gap_references checks it).
 CLI::Option* add_gap_option(CLI::App* command, std::string& gap);
 
+// `--threads N` (0 = all cores) for `what`, whose output does not depend on N.
+CLI::Option* add_threads_option(CLI::App* command, int& threads, const std::string& what);
+
 }  // namespace uavnav::cli

@@ -1,11 +1,9 @@
 #include "uavnav/experiments/demonstrations.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
 #include <stdexcept>
-#include <thread>
 
+#include "uavnav/core/parallel.hpp"
 #include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
 
@@ -15,8 +13,7 @@ DemonstrationTeacher::DemonstrationTeacher(const env::UavGame& game,
                                            std::vector<std::uint64_t> episode_seeds, int threads)
     : game_(game),
       seeds_(std::move(episode_seeds)),
-      threads_(threads > 0 ? threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))),
+      threads_(threads),
       live_(env::make_planner(game)),
       actions_(seeds_.size()) {}
 
@@ -25,36 +22,22 @@ DemonstrationTeacher::~DemonstrationTeacher() = default;
 std::string DemonstrationTeacher::name() const { return live_->name(); }
 
 void DemonstrationTeacher::play_from(std::size_t first) {
-  const std::size_t n = seeds_.size();
-  const int threads = static_cast<int>(std::min<std::size_t>(threads_, n - first));
-  std::atomic<std::size_t> next{first};
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  const auto worker = [&](int w) {
-    try {
-      const std::unique_ptr<env::Policy> planner = env::make_planner(game_);
-      const std::unique_ptr<env::UavState> state = game_.new_state(seeds_[first]);
-      for (std::size_t k; (k = next.fetch_add(1)) < n;) {
-        game_.reset(*state, seeds_[k]);
-        planner->begin_episode(seeds_[k]);
-        std::vector<int>& line = actions_[k];  // this thread's alone
-        while (!state->is_terminal()) {
-          const int action = planner->select_action(*state);
-          line.push_back(action);
-          state->apply_action(action);
-        }
+  run_workers(seeds_.size() - first, threads_, [&](IndexQueue& queue) {
+    const std::unique_ptr<env::Policy> planner = env::make_planner(game_);
+    const std::unique_ptr<env::UavState> state = game_.new_state(seeds_[first]);
+    for (std::size_t i; queue.claim(i);) {
+      const std::size_t k = first + i;
+      game_.reset(*state, seeds_[k]);
+      planner->begin_episode(seeds_[k]);
+      std::vector<int>& line = actions_[k];  // this worker's alone
+      while (!state->is_terminal()) {
+        const int action = planner->select_action(*state);
+        line.push_back(action);
+        state->apply_action(action);
       }
-    } catch (...) {
-      errors[static_cast<std::size_t>(w)] = std::current_exception();
-      next = n;  // the other threads stop after their episode
     }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < threads; ++w) pool.emplace_back(worker, w);
-  worker(0);
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
-  played_ += static_cast<int>(n - first);
+  });
+  played_ += static_cast<int>(seeds_.size() - first);
 }
 
 void DemonstrationTeacher::begin_episode(std::uint64_t episode_seed) {

@@ -3,11 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/experiments/train.hpp"
 #include "uavnav/rl/model_file.hpp"
@@ -15,8 +15,9 @@
 namespace uavnav::experiments {
 
 EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
-                        const std::vector<std::string>& gap_references) {
+                        const std::vector<std::string>& gap_references, int threads) {
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
+  if (threads < 0) throw ConfigError("--threads must be >= 0 (0: all cores)");
   const std::string path = model_file_path(model_dir);
   rl::LoadedModel model = rl::load_model(path);
   const Config config = config_from_toml(model.meta.config_toml, path);
@@ -28,9 +29,11 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.train_seed = model.meta.seed;
   out.train_episodes = model.meta.episodes;
   for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
-  rl::QHead head = model_head(model.meta, game, path);
-  ModelPolicy policy(std::move(model.net), model_view(model.meta, path), model.meta.algo,
-                     std::move(head));
+  const rl::QHead head = model_head(model.meta, game, path);
+  const env::AgentView view = model_view(model.meta, path);
+  const PolicyFactory make = [&] {
+    return std::make_unique<ModelPolicy>(model.net, view, model.meta.algo, head);
+  };
   SimulateReport& r = out.report;
   r.policy = out.algo;
   r.seed = seed;
@@ -38,9 +41,9 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   r.num_points = game.num_points();
   r.num_uavs = game.num_uavs();
   r.horizon_slots = game.horizon_slots();
-  const auto played = run_episodes(game, policy, episodes, seed, Stream::kTestEpisode);
+  const auto played = run_episodes(game, make, episodes, seed, Stream::kTestEpisode, threads);
   r.metrics = summarise(played);
-  r.gaps = reference_gaps(game, played, gap_references, seed);
+  r.gaps = reference_gaps(game, played, gap_references, seed, threads);
   return out;
 }
 

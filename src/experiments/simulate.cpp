@@ -12,6 +12,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/format.hpp"
 #include "uavnav/core/hash.hpp"
+#include "uavnav/core/parallel.hpp"
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/oracle.hpp"
 #include "uavnav/env/planner.hpp"
@@ -21,31 +22,59 @@
 
 namespace uavnav::experiments {
 
+namespace {
+// One episode of `policy` on `state` (made on first use, then reset).
+env::EpisodeMetrics play_episode(const env::UavGame& game, env::Policy& policy,
+                                 std::unique_ptr<env::UavState>& state,
+                                 std::uint64_t episode_seed) {
+  if (!state) {
+    state = game.new_state(episode_seed);
+  } else {
+    game.reset(static_cast<env::State&>(*state), episode_seed);
+  }
+  policy.begin_episode(episode_seed);
+  while (!state->is_terminal()) {
+    const int action = policy.select_action(*state);
+    if (!state->is_legal(action)) {
+      throw std::logic_error("policy " + policy.name() + " chose invalid joint action " +
+                             std::to_string(action) + " at slot " +
+                             std::to_string(state->time_slot()));
+    }
+    state->apply_action(action);
+  }
+  return state->metrics();
+}
+
+void check_episodes(int episodes) {
+  if (episodes < 0) throw ConfigError("episodes must be >= 0, got " + std::to_string(episodes));
+}
+}  // namespace
+
 std::vector<env::EpisodeMetrics> run_episodes(const env::UavGame& game, env::Policy& policy,
                                               int episodes, std::uint64_t seed, Stream stream) {
-  if (episodes < 0) throw ConfigError("episodes must be >= 0, got " + std::to_string(episodes));
+  check_episodes(episodes);
   std::vector<env::EpisodeMetrics> out;
   out.reserve(static_cast<std::size_t>(episodes));
   std::unique_ptr<env::UavState> state;
   for (int k = 0; k < episodes; ++k) {
-    const std::uint64_t episode_seed = derive_seed(seed, stream, static_cast<std::uint64_t>(k));
-    if (!state) {
-      state = game.new_state(episode_seed);
-    } else {
-      game.reset(static_cast<env::State&>(*state), episode_seed);
-    }
-    policy.begin_episode(episode_seed);
-    while (!state->is_terminal()) {
-      const int action = policy.select_action(*state);
-      if (!state->is_legal(action)) {
-        throw std::logic_error("policy " + policy.name() + " chose invalid joint action " +
-                               std::to_string(action) + " at slot " +
-                               std::to_string(state->time_slot()));
-      }
-      state->apply_action(action);
-    }
-    out.push_back(state->metrics());
+    out.push_back(play_episode(game, policy, state,
+                               derive_seed(seed, stream, static_cast<std::uint64_t>(k))));
   }
+  return out;
+}
+
+std::vector<env::EpisodeMetrics> run_episodes(const env::UavGame& game,
+                                              const PolicyFactory& make_policy, int episodes,
+                                              std::uint64_t seed, Stream stream, int threads) {
+  check_episodes(episodes);
+  std::vector<env::EpisodeMetrics> out(static_cast<std::size_t>(episodes));
+  run_workers(out.size(), threads, [&](IndexQueue& queue) {
+    const std::unique_ptr<env::Policy> policy = make_policy();
+    std::unique_ptr<env::UavState> state;
+    for (std::size_t k; queue.claim(k);) {
+      out[k] = play_episode(game, *policy, state, derive_seed(seed, stream, k));
+    }
+  });
   return out;
 }
 
@@ -97,7 +126,7 @@ std::vector<std::string> parse_gap_references(const std::string& list) {
 std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
                                          const std::vector<env::EpisodeMetrics>& policy_episodes,
                                          const std::vector<std::string>& references,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, int threads) {
   std::vector<ReferenceGap> out;
   const std::size_t n = policy_episodes.size();
   std::vector<double> policy_reward(n), policy_ee(n), ref_reward(n), ref_ee(n), gaps(n);
@@ -106,8 +135,9 @@ std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
     policy_ee[k] = policy_episodes[k].mean_energy_efficiency_bit_per_j;
   }
   for (const std::string& reference : references) {
-    const std::unique_ptr<env::Policy> policy = make_policy(reference, game);
-    const auto episodes = run_episodes(game, *policy, static_cast<int>(n), seed);
+    const auto episodes = run_episodes(
+        game, [&] { return make_policy(reference, game); }, static_cast<int>(n), seed,
+        Stream::kTestEpisode, threads);
     for (std::size_t k = 0; k < n; ++k) {
       ref_reward[k] = episodes[k].cumulative_reward;
       ref_ee[k] = episodes[k].mean_energy_efficiency_bit_per_j;
@@ -130,11 +160,13 @@ std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
 }
 
 SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
-                        std::uint64_t seed, const std::vector<std::string>& gap_references) {
+                        std::uint64_t seed, const std::vector<std::string>& gap_references,
+                        int threads) {
+  if (threads < 0) throw ConfigError("--threads must be >= 0 (0: all cores)");
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
   const env::UavGame game(config, seed);
-  const std::unique_ptr<env::Policy> policy = make_policy(policy_spec, game);
-  for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
+  (void)make_policy(policy_spec, game);  // fail early, before any thread
+  for (const auto& reference : gap_references) (void)make_policy(reference, game);
   SimulateReport report;
   report.policy = policy_spec;
   report.seed = seed;
@@ -142,9 +174,11 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
   report.num_points = game.num_points();
   report.num_uavs = game.num_uavs();
   report.horizon_slots = game.horizon_slots();
-  const auto played = run_episodes(game, *policy, episodes, seed, Stream::kTestEpisode);
+  const auto played = run_episodes(
+      game, [&] { return make_policy(policy_spec, game); }, episodes, seed, Stream::kTestEpisode,
+      threads);
   report.metrics = summarise(played);
-  report.gaps = reference_gaps(game, played, gap_references, seed);
+  report.gaps = reference_gaps(game, played, gap_references, seed, threads);
   return report;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/error.hpp"
@@ -63,6 +64,35 @@ TEST(RunEpisodes, IsDeterministicAndDependsOnTheSeed) {
   EXPECT_TRUE(any_difference);
   // Episodes of one run differ from each other (each has its own seed).
   EXPECT_FALSE(same_metrics(a[0], a[1]));
+}
+
+TEST(RunEpisodes, ThreadsGiveTheSameEpisodesForEveryPolicy) {
+  // Each worker has its own policy; episode k is the same whichever thread plays it, for every
+  // baseline (their streams reseed per episode) and the planner (its plan is per episode).
+  Config config;
+  config.scenario.num_points = 7;
+  config.scenario.horizon_slots = 15;
+  const env::UavGame game(config, 4);
+  std::vector<std::string> names = env::baseline_policy_names();
+  names.push_back("planner");
+  for (const std::string& name : names) {
+    const PolicyFactory make = [&] { return make_policy(name, game); };
+    const auto one = run_episodes(game, make, 5, 21, Stream::kTestEpisode, 1);
+    const auto three = run_episodes(game, make, 5, 21, Stream::kTestEpisode, 3);
+    const auto policy = make();
+    const auto sequential = run_episodes(game, *policy, 5, 21, Stream::kTestEpisode);
+    ASSERT_EQ(three.size(), 5u);
+    for (std::size_t k = 0; k < three.size(); ++k) {
+      EXPECT_TRUE(same_metrics(one[k], three[k])) << name << " episode " << k;
+      EXPECT_TRUE(same_metrics(sequential[k], three[k])) << name << " episode " << k;
+    }
+  }
+  // A worker's exception reaches the caller.
+  const PolicyFactory failing = []() -> std::unique_ptr<env::Policy> {
+    throw ConfigError("no policy");
+  };
+  EXPECT_THROW(run_episodes(game, failing, 4, 21, Stream::kTestEpisode, 2), ConfigError);
+  EXPECT_THROW(simulate(config, "greedy", 2, 4, {}, -1), ConfigError);
 }
 
 TEST(Summarise, GivesMeanAndCiOfEveryMetricInOrder) {
@@ -125,6 +155,8 @@ TEST(SimulateCli, JsonIsByteIdenticalForOneSeedAndDiffersForAnother) {
   const CliResult a = run_cli(args + "5");
   const CliResult b = run_cli(args + "5");
   const CliResult c = run_cli(args + "6");
+  const CliResult threaded = run_cli(args + "5 --threads 2");
+  EXPECT_EQ(threaded.out, a.out);  // the report does not depend on the threads
   ASSERT_EQ(a.exit_status, 0);
   ASSERT_EQ(c.exit_status, 0);
   EXPECT_EQ(a.out, b.out);

@@ -157,6 +157,12 @@ TEST(Train, ModelPolicyAndEvaluation) {
   // Evaluation is deterministic and the test seed matters.
   const EvaluateReport again = evaluate(dir.string(), 4, 9);
   EXPECT_EQ(evaluate_report_json(again), evaluate_report_json(r));
+  // On threads (each its own copy of the network), with the planner's gap too: the same.
+  const EvaluateReport one = evaluate(dir.string(), 4, 9, {"planner"}, 1);
+  const EvaluateReport three = evaluate(dir.string(), 4, 9, {"planner"}, 3);
+  EXPECT_EQ(evaluate_report_json(three), evaluate_report_json(one));
+  EXPECT_EQ(one.report.metrics.front().value.mean, r.report.metrics.front().value.mean);
+  EXPECT_THROW(evaluate(dir.string(), 4, 9, {}, -1), ConfigError);
   // Another scenario shape, or another graph, is refused.
   Config bigger = small_config();
   bigger.scenario.num_points = 7;

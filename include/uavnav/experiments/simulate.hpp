@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -25,6 +26,16 @@ std::vector<env::EpisodeMetrics> run_episodes(const env::UavGame& game, env::Pol
                                               int episodes, std::uint64_t seed,
                                               Stream stream = Stream::kTestEpisode);
 
+// A new policy, for each worker of the threaded run_episodes.
+using PolicyFactory = std::function<std::unique_ptr<env::Policy>()>;
+// run_episodes on `threads` threads (0: all cores), each worker with its own policy from
+// `make_policy`. The metrics, in episode order, are the same whatever the count: a policy's
+// play of an episode depends only on its begin_episode seed and the states (tested for every
+// policy).
+std::vector<env::EpisodeMetrics> run_episodes(const env::UavGame& game,
+                                              const PolicyFactory& make_policy, int episodes,
+                                              std::uint64_t seed, Stream stream, int threads);
+
 // Mean and 95% CI of each metric of metric_infos(), in that order.
 struct MetricSummary {
   std::string name;
@@ -40,12 +51,12 @@ std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::Uav
 // A policy's paired gap to a reference policy (planner or oracle, docs/planner.md) on the
 // same test episodes (`--gap`): per episode, the policy's value minus the reference's.
 struct ReferenceGap {
-  std::string reference;       // "planner" or "oracle"
-  MeanCi reference_reward;     // the reference's cumulative reward (eq. 19)
-  MeanCi reference_ee;         // its mean EE (eq. 12), bit/J
-  MeanCi reward_gap;           // cumulative reward, policy minus reference
-  MeanCi reward_gap_percent;   // the same, in percent of |the reference's mean return|
-  MeanCi ee_gap_percent;       // mean EE, policy minus reference, percent of the reference's
+  std::string reference;      // "planner" or "oracle"
+  MeanCi reference_reward;    // the reference's cumulative reward (eq. 19)
+  MeanCi reference_ee;        // its mean EE (eq. 12), bit/J
+  MeanCi reward_gap;          // cumulative reward, policy minus reference
+  MeanCi reward_gap_percent;  // the same, in percent of |the reference's mean return|
+  MeanCi ee_gap_percent;      // mean EE, policy minus reference, percent of the reference's
   bool ee_reference_near_zero = false;  // then ee_gap_percent holds the absolute gap, bit/J
 };
 
@@ -57,7 +68,7 @@ std::vector<std::string> parse_gap_references(const std::string& list);
 std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
                                          const std::vector<env::EpisodeMetrics>& policy_episodes,
                                          const std::vector<std::string>& references,
-                                         std::uint64_t seed);
+                                         std::uint64_t seed, int threads = 1);
 
 // What `uavnav simulate` reports.
 struct SimulateReport {
@@ -72,9 +83,11 @@ struct SimulateReport {
 };
 
 // `uavnav simulate`: the scenario of UavGame(config, seed) (its graph comes from the
-// Stream::kGraph stream of seed), `episodes` test episodes (Stream::kTestEpisode), summarised.
+// Stream::kGraph stream of seed), `episodes` test episodes (Stream::kTestEpisode), summarised;
+// played on `threads` threads (0: all cores; the report does not depend on it).
 SimulateReport simulate(const Config& config, const std::string& policy_spec, int episodes,
-                        std::uint64_t seed, const std::vector<std::string>& gap_references = {});
+                        std::uint64_t seed, const std::vector<std::string>& gap_references = {},
+                        int threads = 1);
 
 // `uavnav simulate --playthrough`: the same episodes slot by slot, as CSV text with exact
 // numbers (shortest round-trip form), for golden tests (tests/golden/): per slot the joint

@@ -126,7 +126,7 @@ struct EvaluateReport {
   std::int64_t train_episodes = 0;
 };
 EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
-                        const std::vector<std::string>& gap_references = {});
+                        const std::vector<std::string>& gap_references = {}, int threads = 1);
 std::string evaluate_report_json(const EvaluateReport& report);
 std::string evaluate_report_table(const EvaluateReport& report);
 
