@@ -491,9 +491,14 @@ class Policy {
 
 py::dict simulate(const std::string& policy, int episodes, std::uint64_t seed,
                   const std::string& config_path, const std::vector<std::string>& overrides,
-                  const std::vector<std::string>& gap) {
+                  const std::vector<std::string>& gap, int threads) {
   const Config config = make_config(config_path, overrides);
-  const auto report = experiments::simulate(config, policy, episodes, seed, gap);
+  experiments::SimulateReport report;
+  {
+    // The episodes run in C++ alone; other Python threads may run meanwhile.
+    const py::gil_scoped_release release;
+    report = experiments::simulate(config, policy, episodes, seed, gap, threads);
+  }
   const py::module_ json = py::module_::import("json");
   return json.attr("loads")(experiments::simulate_report_json(report));
 }
@@ -599,7 +604,7 @@ PYBIND11_MODULE(_uavnav, m) {
       .def_property_readonly("name", &Policy::name);
 
   m.def("simulate", &simulate, py::arg("policy"), py::arg("episodes"), py::arg("seed"),
-        py::arg("config_path"), py::arg("overrides"), py::arg("gap"));
+        py::arg("config_path"), py::arg("overrides"), py::arg("gap"), py::arg("threads") = 1);
   m.def("cpp_steps_per_second", &cpp_steps_per_second, py::arg("config_path"), py::arg("overrides"),
         py::arg("seed"), py::arg("steps"));
   m.def("metric_names", [] {

@@ -46,6 +46,7 @@ def test_greedy_from_python_equals_uavnav_simulate_json():
     # 1. Through the C++ simulate: the very same JSON.
     got = uavnav.simulate("greedy", episodes=3, seed=5, config=config)
     assert got == want
+    assert uavnav.simulate("greedy", episodes=3, seed=5, config=config, threads=2) == want
     # 2. Stepped from Python with the greedy callable: the same per-metric means.
     env = uavnav.UavRelayEnv(config=config, seed=5)
     greedy = uavnav.make_policy("greedy", env)

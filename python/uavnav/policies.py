@@ -52,18 +52,22 @@ def _summary(values):
     return {"mean": mean, "ci95": t * sd / math.sqrt(n), "n": n}
 
 
-def simulate(policy, episodes=100, seed=1, config=None, gap=None):
+def simulate(policy, episodes=100, seed=1, config=None, gap=None, threads=1):
     """The metrics of `policy` over `episodes` test episodes of seed `seed`, as `uavnav
     simulate --json` prints them (a dict). policy: a spec string (run in C++, exactly the
-    command's numbers; gap = "planner", "oracle" or "planner,oracle" adds the paired gaps) or
+    command's numbers; gap = "planner", "oracle" or "planner,oracle" adds the paired gaps;
+    threads: C++ threads for the episodes, 0 = all cores, the same numbers for any count) or
     a callable f(env) -> action over a UavRelayEnv (metrics mean and 95% CI computed here
     from the same episodes)."""
     path, overrides = config_args(config)
     if isinstance(policy, str):
         refs = [] if gap in (None, "none") else [g for g in str(gap).split(",")]
-        return _uavnav.simulate(policy, int(episodes), int(seed), path, overrides, refs)
+        return _uavnav.simulate(policy, int(episodes), int(seed), path, overrides, refs,
+                                int(threads))
     if gap not in (None, "none"):
         raise ValueError("gap: only for policies given by name (run in C++)")
+    if threads != 1:
+        raise ValueError("threads: only for policies given by name (run in C++)")
     env = UavRelayEnv(config=config, seed=seed)
     per_metric = {name: [] for name in _uavnav.metric_names()}
     for k in range(int(episodes)):
