@@ -233,6 +233,9 @@ TEST(SimulateCli, BadArgumentsExitWithStatus2) {
   EXPECT_EQ(run_cli("simulate --episodes 1").exit_status, 2);  // --policy is required
   EXPECT_EQ(run_cli("simulate --policy stay --episodes 0").exit_status, 2);
   EXPECT_EQ(run_cli("simulate --policy stay --set scenario.nonsense=1").exit_status, 2);
+  EXPECT_EQ(run_cli("simulate --policy stay --episodes 1 --threads -1").exit_status, 2);
+  EXPECT_EQ(run_cli("train --algo uavnav --out /tmp/uavnav_sim_bad --threads x").exit_status, 2);
+  EXPECT_EQ(run_cli("evaluate --model /nonexistent --threads 5000").exit_status, 2);
 }
 
 }  // namespace
