@@ -7,6 +7,7 @@
 #include "uavnav/core/config_schema.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/rl/config_rules.hpp"
+#include "uavnav/rl/simd_kernels.hpp"
 
 namespace uavnav::rl {
 
@@ -318,6 +319,7 @@ void DqnAgent::emit_pending(std::span<const float> next_obs,
 bool DqnAgent::observe(std::span<const float> obs, int action, double reward,
                        std::span<const float> next_obs, std::span<const std::uint8_t> next_mask,
                        bool done, Rng& replay_rng, double* loss, int expert) {
+  const detail::FlushDenormalsScope flush;  // the stored values and the update
   const int n = config_.n_step;
   if (n == 1) {
     remember(obs, action, reward, next_obs, next_mask, done, expert);  // eq. (25) as in the paper
@@ -439,6 +441,7 @@ bool DqnAgent::margin_active() const {
 }
 
 double DqnAgent::update(const Batch& batch) {
+  const detail::FlushDenormalsScope flush;  // nests in observe()'s
   const int n = batch.size;
   if (target_kind_ == TargetKind::kDouble) {
     double_values(batch);

@@ -4,6 +4,9 @@
 
 #include <stdexcept>
 #include <string>
+#if defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
 
 #include "rl/simd/kernels.hpp"
 #include "uavnav/core/error.hpp"
@@ -40,5 +43,20 @@ void adam_update(SimdLevel level, const AdamCoefficients& c, float* params, floa
 }
 
 void gemm(SimdLevel level, const GemmArgs& args) { simd_kernels(level).gemm(args); }
+
+#if defined(__x86_64__)
+namespace {
+constexpr unsigned kFlushToZero = 0x8000;       // MXCSR.FTZ
+constexpr unsigned kDenormalsAreZero = 0x0040;  // MXCSR.DAZ (every x86-64 CPU has it)
+}  // namespace
+
+FlushDenormalsScope::FlushDenormalsScope() : saved_(_mm_getcsr()) {
+  _mm_setcsr(saved_ | kFlushToZero | kDenormalsAreZero);
+}
+FlushDenormalsScope::~FlushDenormalsScope() { _mm_setcsr(saved_); }
+#else
+FlushDenormalsScope::FlushDenormalsScope() = default;
+FlushDenormalsScope::~FlushDenormalsScope() = default;
+#endif
 
 }  // namespace uavnav::rl::detail

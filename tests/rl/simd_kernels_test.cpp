@@ -23,6 +23,12 @@
 namespace uavnav::rl {
 namespace {
 
+#if defined(__x86_64__)
+constexpr float kFlushed = 0.0f;  // flushed under the scope
+#else
+constexpr float kFlushed = 1e-40f;  // the scope is a no-op: IEEE denormals
+#endif
+
 using detail::AdamCoefficients;
 using detail::SimdLevel;
 
@@ -259,6 +265,25 @@ TEST(SimdKernels, UavnavSimdScalarTrainsTheSameModel) {
   EXPECT_NE(bad.output.find("UAVNAV_SIMD = 'avx9000'"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(root / "bad" / "model.uavnav"));
   fs::remove_all(root);
+}
+
+TEST(FlushDenormals, FlushesInsideTheScopeAndRestoresTheModeAfter) {
+  volatile float tiny = 1e-30f, scale = 1e-10f;  // volatile: computed at run time
+  const float denormal = tiny * scale;           // 1e-40, below FLT_MIN
+  ASSERT_GT(denormal, 0.0f);
+  ASSERT_LT(denormal, std::numeric_limits<float>::min());
+  volatile float denormal_in = denormal;
+  {
+    const detail::FlushDenormalsScope flush;
+    {
+      const detail::FlushDenormalsScope nested;
+      EXPECT_EQ(tiny * scale, kFlushed);
+    }
+    EXPECT_EQ(tiny * scale, kFlushed);        // the outer scope's mode is back
+    EXPECT_EQ(denormal_in * 1.0f, kFlushed);  // a denormal input counts as 0
+    EXPECT_EQ(tiny * 2.0f, 2e-30f);           // normal numbers are untouched
+  }
+  EXPECT_EQ(tiny * scale, denormal);  // the thread's IEEE mode is back
 }
 
 }  // namespace

@@ -74,4 +74,24 @@ const SimdKernels& simd_kernels(SimdLevel level);
 // simd_kernels(selected_simd_level()), resolved once.
 const SimdKernels& selected_simd_kernels();
 
+// While it lives, the calling thread treats denormal (subnormal) floating-point inputs as zero
+// and flushes denormal results to zero (x86-64: MXCSR's DAZ and FTZ bits, which every SSE,
+// AVX and AVX-512 instruction, scalar or vector, obeys alike; elsewhere a no-op); the
+// thread's previous mode comes back at the end of the scope. Why: Adam's moments of a weight
+// whose gradient is 0 (a dead ReLU, an output row the loss does not touch) decay through the
+// denormal range, and an Intel core takes a microcode assist of about 100 cycles for every
+// operation on a denormal: the paper's agents trained 2.2x slower for it. A denormal float is
+// below 1.2e-38, under the resolution of any weight or Q value the networks hold; the goldens
+// and the trained models we checked are byte-identical with and without it.
+class FlushDenormalsScope {
+ public:
+  FlushDenormalsScope();
+  ~FlushDenormalsScope();
+  FlushDenormalsScope(const FlushDenormalsScope&) = delete;
+  FlushDenormalsScope& operator=(const FlushDenormalsScope&) = delete;
+
+ private:
+  unsigned saved_ = 0;
+};
+
 }  // namespace uavnav::rl::detail
