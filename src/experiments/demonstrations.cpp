@@ -48,7 +48,8 @@ void DemonstrationTeacher::begin_episode(std::uint64_t episode_seed) {
     return;
   }
   const auto k = static_cast<std::size_t>(it - seeds_.begin());
-  // Played ahead from the first demonstration that begins (a resumed run skips the earlier).
+  // Played ahead from the first demonstration that begins (a resumed run skips the earlier);
+  // an episode has at least one slot after reset, so an empty line is one not played yet.
   if (actions_[k].empty()) play_from(k);
   current_ = &actions_[k];
   next_ = 0;
