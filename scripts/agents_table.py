@@ -95,8 +95,9 @@ def main():
     ap.add_argument("--baselines", nargs="+", default=list(BASELINES),
                     help="policies of `uavnav simulate`; planner gives the gap to the planner")
     ap.add_argument("--reuse-models", action="store_true",
-                    help="evaluate OUT/ALGO-SEED when it already holds a trained model (trained "
-                         "earlier with the same settings) instead of training it again")
+                    help="evaluate OUT/ALGO-SEED when it already holds a finished run instead of "
+                         "training it again: `uavnav train --resume` checks that its seed and "
+                         "config are these (exit 2 otherwise) and has nothing left to train")
     ap.add_argument("--from-json", nargs="+", default=[], metavar="FILE",
                     help="print the tables of earlier runs (agents.json files, e.g. of seed "
                          "ranges run in parallel) instead of running anything")
@@ -121,10 +122,22 @@ def main():
     for seed in args.seeds:
         for algo in args.agents:
             model = out / f"{algo}-{seed}"
-            if not (args.reuse_models and (model / "model.uavnav").is_file()):
-                subprocess.run([args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
-                                str(model), "--quiet"] + common, check=True,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            train = [args.uavnav, "train", "--algo", algo, "--seed", str(seed), "--out",
+                     str(model), "--quiet"] + common
+            reuse = args.reuse_models and (model / "model.uavnav").is_file()
+            if reuse:
+                # The training run's own time, not the check's (--resume rewrites timing.json).
+                trained = (model / "timing.json").read_text()
+                done = subprocess.run(train + ["--resume"], stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.PIPE, text=True)
+                if done.returncode != 0:
+                    print(f"agents_table: --reuse-models: {model}: {done.stderr.strip()}",
+                          file=sys.stderr)
+                    sys.exit(2)
+                (model / "timing.json").write_text(trained)
+            else:
+                subprocess.run(train, check=True, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
             timing[f"{algo}-{seed}"] = json.loads((model / "timing.json").read_text())["wall_s"]
             r = run_json([args.uavnav, "evaluate", "--model", str(model), "--episodes",
                           str(args.episodes), "--seed", str(seed), "--json"])

@@ -80,7 +80,7 @@ const SimdKernels& selected_simd_kernels();
 // thread's previous mode comes back at the end of the scope. Why: Adam's moments of a weight
 // whose gradient is 0 (a dead ReLU, an output row the loss does not touch) decay through the
 // denormal range, and an Intel core takes a microcode assist of about 100 cycles for every
-// operation on a denormal: the paper's agents trained 2.2x slower for it. A denormal float is
+// operation on a denormal: the paper's agents trained 2-8x slower for it. A denormal float is
 // below 1.2e-38, under the resolution of any weight or Q value the networks hold; the goldens
 // and the trained models we checked are byte-identical with and without it.
 class FlushDenormalsScope {
