@@ -24,9 +24,9 @@ namespace uavnav::rl {
 namespace {
 
 #if defined(__x86_64__)
-constexpr float kFlushed = 0.0f;  // flushed under the scope
+constexpr bool kScopeFlushes = true;
 #else
-constexpr float kFlushed = 1e-40f;  // the scope is a no-op: IEEE denormals
+constexpr bool kScopeFlushes = false;  // the scope is a no-op: IEEE denormals stay
 #endif
 
 using detail::AdamCoefficients;
@@ -273,15 +273,16 @@ TEST(FlushDenormals, FlushesInsideTheScopeAndRestoresTheModeAfter) {
   ASSERT_GT(denormal, 0.0f);
   ASSERT_LT(denormal, std::numeric_limits<float>::min());
   volatile float denormal_in = denormal;
+  const float flushed = kScopeFlushes ? 0.0f : denormal;  // what the scope makes of it
   {
     const detail::FlushDenormalsScope flush;
     {
       const detail::FlushDenormalsScope nested;
-      EXPECT_EQ(tiny * scale, kFlushed);
+      EXPECT_EQ(tiny * scale, flushed);
     }
-    EXPECT_EQ(tiny * scale, kFlushed);        // the outer scope's mode is back
-    EXPECT_EQ(denormal_in * 1.0f, kFlushed);  // a denormal input counts as 0
-    EXPECT_EQ(tiny * 2.0f, 2e-30f);           // normal numbers are untouched
+    EXPECT_EQ(tiny * scale, flushed);        // the outer scope's mode is back
+    EXPECT_EQ(denormal_in * 1.0f, flushed);  // a denormal input counts as 0
+    EXPECT_EQ(tiny * 2.0f, 2e-30f);          // normal numbers are untouched
   }
   EXPECT_EQ(tiny * scale, denormal);  // the thread's IEEE mode is back
 }
