@@ -10,11 +10,13 @@
 namespace uavnav::experiments {
 
 DemonstrationTeacher::DemonstrationTeacher(const env::UavGame& game,
-                                           std::vector<std::uint64_t> episode_seeds, int threads)
+                                           std::vector<std::uint64_t> episode_seeds, int threads,
+                                           const env::PlannerOptions& options)
     : game_(game),
       seeds_(std::move(episode_seeds)),
       threads_(threads),
-      live_(env::make_planner(game)),
+      options_(options),
+      live_(std::make_unique<env::RolloutPlanner>(options)),
       actions_(seeds_.size()) {}
 
 DemonstrationTeacher::~DemonstrationTeacher() = default;
@@ -23,7 +25,7 @@ std::string DemonstrationTeacher::name() const { return live_->name(); }
 
 void DemonstrationTeacher::play_from(std::size_t first) {
   run_workers(seeds_.size() - first, threads_, [&](IndexQueue& queue) {
-    const std::unique_ptr<env::Policy> planner = env::make_planner(game_);
+    const auto planner = std::make_unique<env::RolloutPlanner>(options_);
     const std::unique_ptr<env::UavState> state = game_.new_state(seeds_[first]);
     for (std::size_t i; queue.claim(i);) {
       const std::size_t k = first + i;

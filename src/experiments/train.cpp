@@ -98,7 +98,8 @@ std::string join(const std::vector<std::string>& lines) {
 }  // namespace
 
 namespace {
-// The planner as the teacher, with the seeds of the demonstration episodes.
+// The planner as the teacher (its rollouts cut to the agent's demo_candidates, if set), with
+// the seeds of the demonstration episodes.
 std::unique_ptr<env::Policy> make_teacher(const env::UavGame& game, const AgentConfig& config,
                                           std::uint64_t seed, int threads) {
   if (!taught_by_planner(config)) return nullptr;
@@ -106,7 +107,9 @@ std::unique_ptr<env::Policy> make_teacher(const env::UavGame& game, const AgentC
   for (int e = 0; e < std::min(config.demo_episodes, config.train_episodes); ++e) {
     seeds.push_back(rl::training_episode_seed(seed, e));
   }
-  return std::make_unique<DemonstrationTeacher>(game, std::move(seeds), threads);
+  env::PlannerOptions options = env::planner_options(game.config());
+  if (config.demo_candidates > 0) options.candidates = config.demo_candidates;
+  return std::make_unique<DemonstrationTeacher>(game, std::move(seeds), threads, options);
 }
 }  // namespace
 

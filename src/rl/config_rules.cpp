@@ -85,6 +85,9 @@ namespace {
        "reward units"},                                                                           \
       {UAVNAV_CONFIG_KEY(section, demo_loss_weight), ConfigRange::closed(0, 1e6),                 \
        "demonstrations: weight lambda_E of that margin loss (0 = the TD loss only)"},             \
+      {UAVNAV_CONFIG_KEY(section, demo_candidates), ConfigRange::closed(0, 4096),                 \
+       "demonstrations and labels: joint actions the teaching planner rolls out per decision "    \
+       "(planner.method = rollout; mcts ignores it); 0 = planner.candidates"},                    \
   {                                                                                               \
     UAVNAV_CONFIG_KEY(section, expert_label_rate), ConfigRange::closed(0, 1),                     \
         "share of the agent's own training steps, after the demonstrations, labelled with the "   \

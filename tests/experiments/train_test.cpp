@@ -138,6 +138,24 @@ TEST(Train, DemonstrationsPlayedAheadOnThreadsGiveTheSameBytes) {
   EXPECT_THROW(train(bad), ConfigError);
 }
 
+TEST(Train, DemoCandidatesSetTheTeachersRollouts) {
+  // agent_uavnav.demo_candidates: 0 and planner.candidates are the same teacher (the same
+  // training log, episode by episode); fewer candidates are another teacher (another log).
+  // (The model file differs anyway: it carries the config text.)
+  const auto run = [](const char* name, int demo_candidates) {
+    const auto dir = temp_dir(name);
+    TrainOptions o = options(dir, "uavnav", 4);
+    o.config.agent_uavnav.demo_episodes = 3;
+    o.config.agent_uavnav.demo_candidates = demo_candidates;
+    o.threads = 1;
+    train(o);
+    return slurp(dir / kTrainingCsv);
+  };
+  const std::string planners = run("demo_cand_0", 0);
+  EXPECT_EQ(run("demo_cand_16", Config().planner.candidates), planners);
+  EXPECT_NE(run("demo_cand_1", 1), planners);
+}
+
 TEST(Train, ModelPolicyAndEvaluation) {
   const auto dir = temp_dir("policy");
   train(options(dir, "dqn-replay", 3));

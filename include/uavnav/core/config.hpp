@@ -114,6 +114,9 @@ struct AgentConfig {
   int demo_episodes = 0;          // 0: none (the paper's Algorithm 1)
   double demo_margin = 0.8;       // l(a_E, a) for a != a_E, in reward units
   double demo_loss_weight = 1.0;  // lambda_E of the margin loss (0: TD on them only)
+  // The teacher's rollout search: joint actions it rolls out per decision (planner.candidates
+  // for the planner as a reference policy; 0: that value). Fewer make a cheaper teacher.
+  int demo_candidates = 0;
   // DAgger-style labels (Ross et al. 2011): after the demonstrations, this share of the
   // agent's own training steps is labelled with the planner's action at the state the agent
   // reached; the same margin loss pulls Q(s, a_E) up there (0: none).

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "uavnav/env/planner.hpp"
 #include "uavnav/env/policy.hpp"
 
 namespace uavnav::env {
@@ -15,17 +16,17 @@ class UavGame;
 
 namespace uavnav::experiments {
 
-// The planner (env::make_planner) as the teacher of rl::Trainer. The demonstration episodes
-// are played on `threads` threads the first time one of them begins, each thread with its own
-// planner and state, and then replayed in training order. An episode's play depends only on
-// its seed (the environment's reset and the planner's begin_episode), so the replayed actions
-// are the ones the planner chooses live, whatever the thread count; the tests compare the
-// trained bytes. Any other episode (the labels of agent.expert_label_rate) is played live.
+// The planner (env::RolloutPlanner with `options`) as the teacher of rl::Trainer. The demonstration
+// episodes are played on `threads` threads the first time one of them begins, each thread with its
+// own planner and state, and then replayed in training order. An episode's play depends only on its
+// seed (the environment's reset and the planner's begin_episode), so the replayed actions are the
+// ones the planner chooses live, whatever the thread count; the tests compare the trained bytes.
+// Any other episode (the labels of agent.expert_label_rate) is played live.
 class DemonstrationTeacher final : public env::Policy {
  public:
   // `episode_seeds`: the seeds of the demonstration episodes, in training order.
   DemonstrationTeacher(const env::UavGame& game, std::vector<std::uint64_t> episode_seeds,
-                       int threads);
+                       int threads, const env::PlannerOptions& options);
   ~DemonstrationTeacher() override;
 
   void begin_episode(std::uint64_t episode_seed) override;
@@ -42,6 +43,7 @@ class DemonstrationTeacher final : public env::Policy {
   const env::UavGame& game_;
   std::vector<std::uint64_t> seeds_;
   int threads_;
+  env::PlannerOptions options_;
   std::unique_ptr<env::Policy> live_;
   std::vector<std::vector<int>> actions_;  // per demonstration episode, once played
   int played_ = 0;
