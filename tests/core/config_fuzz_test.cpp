@@ -13,6 +13,7 @@
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "support/trials.hpp"
 
 namespace uavnav {
 namespace {
@@ -217,20 +218,20 @@ TEST(ConfigFuzz, MutatedTomlParsesOrFailsCleanly) {
   Rng rng(0xC0FFEE);
   const std::string base = config_to_toml(Config{});
   Tally tally;
-  for (int trial = 0; trial < 4000; ++trial) {
+  for (int trial = 0; trial < test_support::trials(4000); ++trial) {
     const std::string text = mutate(base, rng);
     classify([&] { return config_from_toml(text, "fuzz.toml"); }, text, tally);
     if (testing::Test::HasFailure()) break;  // one report is enough
   }
   // Both outcomes occur, or the mutations do not exercise the reader.
-  EXPECT_GT(tally.valid, 200);
-  EXPECT_GT(tally.refused, 1000);
+  EXPECT_GT(tally.valid, test_support::trials(200));
+  EXPECT_GT(tally.refused, test_support::trials(1000));
 }
 
 TEST(ConfigFuzz, RandomOverridesApplyOrFailCleanly) {
   Rng rng(42);
   Tally tally;
-  for (int trial = 0; trial < 4000; ++trial) {
+  for (int trial = 0; trial < test_support::trials(4000); ++trial) {
     std::vector<std::string> overrides;
     const int n = 1 + static_cast<int>(rng.uniform_int(3));
     for (int k = 0; k < n; ++k) {
@@ -244,8 +245,8 @@ TEST(ConfigFuzz, RandomOverridesApplyOrFailCleanly) {
     classify([&] { return make_config("", overrides); }, shown, tally);
     if (testing::Test::HasFailure()) break;
   }
-  EXPECT_GT(tally.valid, 20);
-  EXPECT_GT(tally.refused, 1000);
+  EXPECT_GT(tally.valid, test_support::trials(20));
+  EXPECT_GT(tally.refused, test_support::trials(1000));
 }
 
 nlohmann::json random_json_value(Rng& rng) {
@@ -274,7 +275,7 @@ nlohmann::json random_json_value(Rng& rng) {
 TEST(ConfigFuzz, RandomJsonLoadsOrFailsCleanly) {
   Rng rng(7);
   Tally tally;
-  for (int trial = 0; trial < 3000; ++trial) {
+  for (int trial = 0; trial < test_support::trials(3000); ++trial) {
     nlohmann::json j = config_to_json(Config{});
     const int n = 1 + static_cast<int>(rng.uniform_int(3));
     for (int k = 0; k < n; ++k) {
@@ -292,8 +293,8 @@ TEST(ConfigFuzz, RandomJsonLoadsOrFailsCleanly) {
     classify([&] { return config_from_json(j); }, shown, tally);
     if (testing::Test::HasFailure()) break;
   }
-  EXPECT_GT(tally.valid, 20);
-  EXPECT_GT(tally.refused, 1000);
+  EXPECT_GT(tally.valid, test_support::trials(20));
+  EXPECT_GT(tally.refused, test_support::trials(1000));
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "support/trials.hpp"
 
 namespace uavnav {
 namespace {
@@ -161,7 +162,7 @@ TEST(ConfigRoundTrip, RandomConfigsAreExact) {
   Rng rng(20240611);
   const auto& schema = config_schema();
   int kept = 0;
-  for (int trial = 0; trial < 2000; ++trial) {
+  for (int trial = 0; trial < test_support::trials(2000); ++trial) {
     Config c;
     const int changes = 1 + static_cast<int>(rng.uniform_int(4));
     for (int k = 0; k < changes; ++k) {
@@ -196,7 +197,7 @@ TEST(ConfigRoundTrip, RandomConfigsAreExact) {
     ASSERT_TRUE(from_toml == c) << config_to_toml(c);
     ASSERT_TRUE(config_from_json(nlohmann::json::parse(config_to_json(c).dump())) == c);
   }
-  EXPECT_GT(kept, 500);
+  EXPECT_GT(kept, test_support::trials(500));
 }
 
 TEST(ConfigParse, IntegersForFloatsAndIntegralFloatsForInts) {
