@@ -14,6 +14,7 @@
 #include "uavnav/env/baselines.hpp"
 #include "uavnav/env/planner.hpp"
 #include "uavnav/env/uav_env.hpp"
+#include "support/trials.hpp"
 
 namespace uavnav::env {
 namespace {
@@ -82,7 +83,7 @@ TEST(HindsightOracle, RemainingRewardBoundIsAboveTheOptimum) {
   const UavGame game(tiny(6, 2, 6), 9);
   Rng rng(derive_seed(9, Stream::kPolicy));
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(game.num_distinct_actions()));
-  for (std::uint64_t e = 0; e < 4; ++e) {
+  for (std::uint64_t e = 0; e < static_cast<std::uint64_t>(test_support::trials(4)); ++e) {
     auto state = game.new_state(derive_seed(9, Stream::kTestEpisode, e));
     while (!state->is_terminal()) {
       EXPECT_GE(remaining_reward_upper_bound(*state) + 1e-12, brute_force_best(*state))
@@ -150,7 +151,7 @@ TEST(HindsightOracle, BoundsEveryPolicyAndThePlannerComesClose) {
     PlannerOptions wide = planner_options(config);
     wide.candidates = 0;
     policies.push_back(std::make_unique<RolloutPlanner>(wide));
-    for (std::uint64_t e = 0; e < 8; ++e) {
+    for (std::uint64_t e = 0; e < static_cast<std::uint64_t>(test_support::trials(8)); ++e) {
       const std::uint64_t seed = derive_seed(30, Stream::kTestEpisode, e);
       auto start = game.new_state(seed);
       const double best = hindsight_optimum(*start).best_return;
