@@ -1,7 +1,7 @@
-// Trial counts of the randomised and exhaustive tests. The sanitizer build (CI's second pass) runs the same
-// code at -O0 with every access checked, several times slower, so it runs the first quarter of
-// each fixed-seed sequence; the release build runs every trial. The thresholds on what the
-// trials saw scale with the count.
+// Trial counts of the randomised and exhaustive tests. The sanitizer build (CI's second pass)
+// runs the same code at -O0 with every access checked, several times slower, so it runs the
+// first quarter of each fixed-seed sequence; the release build runs every trial. The
+// thresholds on what the trials saw scale with the count.
 #pragma once
 
 #include <algorithm>
