@@ -452,6 +452,19 @@ TEST(ConfigMakeConfig, DefaultsThenFileThenOverridesThenValidation) {
   EXPECT_TRUE(make_config("", {}) == Config{});
 }
 
+// configs/uavnav-long.toml, the uavnav agent's long budget: exactly the defaults but for the
+// wider network and the planner's own candidates as the teacher (docs/agents.md).
+TEST(ConfigFiles, UavnavLongIsTheDefaultWithTheWiderNetworkAndTheFullTeacher) {
+  const Config loaded =
+      load_config_file(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/uavnav-long.toml");
+  Config expected;
+  ASSERT_NE(expected.agent_uavnav.hidden_units, 128);  // the file changes the default
+  ASSERT_NE(expected.agent_uavnav.demo_candidates, 0);
+  expected.agent_uavnav.hidden_units = 128;
+  expected.agent_uavnav.demo_candidates = 0;
+  EXPECT_TRUE(loaded == expected) << config_to_toml(loaded);
+}
+
 TEST(ConfigJson, ErrorsNameTheKey) {
   nlohmann::json j = config_to_json(Config{});
   j["scenario"]["num_points"] = "14";
