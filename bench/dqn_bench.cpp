@@ -103,17 +103,20 @@ BENCHMARK(BM_SelectAction)->Arg(0)->Arg(1)->Arg(2);
 // full memory of 50,000 transitions. Argument: 0 = the uavnav agent as configured (Double DQN,
 // dueling, prioritized), 1 = prioritized replay alone (joint head, max target), 2 = dueling
 // alone, 3 = Double DQN alone, 4 = branching head (with Double DQN and prioritized replay),
-// 5 = the uavnav agent with its 100 episodes of demonstrations (6000 transitions) kept.
+// 5 = the uavnav agent with its 100 episodes of demonstrations (6000 transitions) kept,
+// 6 = the long budget's network (configs/uavnav-long.toml: 128 units), otherwise as 0.
 void BM_UavnavUpdate(benchmark::State& st) {
   AgentConfig config = uavnav::uavnav_agent_defaults();
   const int variant = static_cast<int>(st.range(0));
-  if (variant != 0 && variant != 5) {
+  if (variant == 6) config.hidden_units = 128;
+  if (variant != 0 && variant != 5 && variant != 6) {
     config.target = variant == 3 || variant == 4 ? "double" : "max";
     config.head = variant == 2 ? "dueling" : variant == 4 ? "branching" : "joint";
     config.replay = variant == 1 || variant == 4 ? "prioritized" : "uniform";
   }
-  const char* names[] = {"uavnav", "prioritized", "dueling",
-                         "double", "branching",   "uavnav, demonstrations"};
+  const char* names[] = {"uavnav",           "prioritized", "dueling",
+                         "double",           "branching",   "uavnav, demonstrations",
+                         "uavnav, 128 units"};
   const int obs = agent_obs();
   st.SetLabel(std::string(names[variant]) + ", obs " + std::to_string(obs));
   DqnAgent agent(Algo::kUavnav, config, obs, kActions, 1, {5, 5, 5});
@@ -131,7 +134,7 @@ void BM_UavnavUpdate(benchmark::State& st) {
   st.counters["updates_per_s"] =
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 5);
+BENCHMARK(BM_UavnavUpdate)->DenseRange(0, 6);
 
 // Training throughput of the uavnav agent at |P| = 14: environment step, agent features,
 // epsilon-greedy action, n-step bookkeeping, prioritized draw and update (one per step, as

@@ -46,7 +46,8 @@ def print_tables(rows, seeds, agents, baselines, timing):
     print("| seed | policy | " + " | ".join(label for _, label, _ in METRICS) + " |")
     print("|---|---|" + "---|" * len(METRICS))
     for seed, policy, m in rows:
-        cells = [f"{m[k]['mean']:.{d}f} ± {m[k]['ci95']:.{d}f}" for k, _, d in METRICS]
+        cells = [f"{m[k]['mean']:.{d}f}" + (f" ± {m[k]['ci95']:.{d}f}" if "ci95" in m[k] else "")
+                 for k, _, d in METRICS]
         print(f"| {seed} | {policy} | " + " | ".join(cells) + " |")
     by = {(seed, policy): m for seed, policy, m in rows}
     print("\nPaired over the seeds: agent minus baseline (for AoI: baseline minus agent), "
@@ -80,6 +81,8 @@ def print_tables(rows, seeds, agents, baselines, timing):
             print(f"| {agent} | {base} | " + " | ".join(cells) + " |")
     for agent in agents:
         walls = [v for k, v in timing.items() if k.startswith(agent + "-")]
+        if not walls:
+            continue
         print(f"\n{agent} training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
 
 
@@ -101,7 +104,28 @@ def main():
     ap.add_argument("--from-json", nargs="+", default=[], metavar="FILE",
                     help="print the tables of earlier runs (agents.json files, e.g. of seed "
                          "ranges run in parallel) instead of running anything")
+    ap.add_argument("--from-runs", metavar="FILE",
+                    help="print the tables of a reproduction instead (its runs.json, e.g. "
+                         "docs/results/runs.json): the jobs of --experiment at --points, one "
+                         "row per seed and algorithm (job means, so no per-row CI)")
+    ap.add_argument("--experiment", default="fig3-7",
+                    help="with --from-runs: the experiment whose points are scenario.num_points")
     args = ap.parse_args()
+    if args.from_runs:
+        point = f"{args.experiment} scenario.num_points={args.points} "
+        rows = [(j["seed"], j["algorithm"], {k: {"mean": v} for k, v in j["metrics"].items()})
+                for j in json.loads(pathlib.Path(args.from_runs).read_text())
+                if j["description"].startswith(point)]
+        if not rows:
+            print(f"agents_table: {args.from_runs} has no job of '{point.strip()}'",
+                  file=sys.stderr)
+            sys.exit(2)
+        rows.sort(key=lambda r: r[0])
+        seeds = sorted({s for s, _, _ in rows})
+        agents = [a for a in args.agents if any(p == a for _, p, _ in rows)]
+        baselines = [b for b in args.baselines if any(p == b for _, p, _ in rows)]
+        print_tables(rows, seeds, agents, baselines, {})
+        return 0
     if args.from_json:
         rows, timing = [], {}
         for f in args.from_json:
