@@ -10,6 +10,8 @@ episodes, then the paired gap over seeds (mean and 95% t-interval of the per-see
 differences) of each agent against each baseline, and the training wall times; writes
 everything to OUT/agents.json. Extra `--set key=value` arguments go to every command.
 The default seeds 1001-1010 were not used to tune anything (docs/agents.md, "Seeds").
+`--from-json` prints the tables of earlier runs; `--from-runs RUNS.json --points P` those of a
+reproduction's jobs at one |P| (`uavnav reproduce` writes runs.json; nothing is run).
 """
 import argparse
 import json
