@@ -31,6 +31,9 @@ void add_common(CLI::App* cmd, experiments::ReproduceOptions& o) {
                   "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)");
   cmd->add_flag("--quick", o.quick, "Small budget, for trying it out (minutes)");
   cmd->add_option("--set", o.overrides, "Override a config key at every point: KEY=VALUE");
+  cmd->add_option("--base-config", o.base_config,
+                  "TOML file read over the built-in defaults at every point, before the "
+                  "experiment's own overrides and --set");
   cmd->add_flag("!--no-plot", o.plot, "Do not call the plotting script");
 }
 

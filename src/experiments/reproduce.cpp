@@ -15,9 +15,11 @@
 #include <thread>
 
 #include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/config_schema.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/process.hpp"
 #include "uavnav/experiments/aggregate.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/plotting.hpp"
 #include "uavnav/experiments/report.hpp"
 
@@ -78,6 +80,10 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     }
   }
   if (specs.empty()) throw ConfigError("no experiment selected");
+  if (!options.base_config.empty()) {  // a bad file fails before the output directory exists
+    Config parsed;
+    uavnav_config_schema().merge_file(parsed, options.base_config);
+  }
   // Refuse a plan too large to hold before building it (each job is a full config).
   constexpr std::size_t kMaxJobs = 100000;
   std::size_t planned = 0;
@@ -113,11 +119,11 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
 
   std::vector<std::vector<JobSpec>> per_experiment;
   for (const auto& s : specs) {
-    per_experiment.push_back(
-        experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides));
+    per_experiment.push_back(experiment_jobs(s, options.quick, options.seed, options.seeds,
+                                             options.overrides, options.base_config));
   }
-  const auto jobs =
-      expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides);
+  const auto jobs = expand_jobs(specs, options.quick, options.seed, options.seeds,
+                                options.overrides, options.base_config);
 
   RunnerOptions runner;
   runner.threads =

@@ -12,6 +12,7 @@
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
+#include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/experiment.hpp"
 
 namespace uavnav::experiments {
@@ -220,6 +221,57 @@ TEST(Experiment, QuickRunsScaleTheDemonstrations) {
       EXPECT_EQ(j.train_episodes, quick ? spec.quick.train_episodes : defaults.train_episodes);
     }
   }
+}
+
+// reproduce/sweep --base-config: the file is read over the defaults at every point, below the
+// experiment's own settings (the axis value here) and --set, so the jobs equal those of the
+// same keys given as --set, key for key; a bad file is refused.
+TEST(Experiment, BaseConfigIsReadBelowTheAxisAndTheOverrides) {
+  const auto specs =
+      load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
+  const ExperimentSpec& spec = specs.front();
+  ASSERT_EQ(spec.axis, "scenario.num_points");
+  const fs::path base = fs::temp_directory_path() / "uavnav_base_config_test.toml";
+  write_file_atomic(base.string(),
+                    "[agent_uavnav]\nhidden_units = 128\ndemo_candidates = 0\n"
+                    "[scenario]\nnum_points = 7\n[agent]\ngamma = 0.5\n");
+  const auto from_file = experiment_jobs(spec, true, 1001, 1, {"agent.gamma=0.9"}, base.string());
+  const auto from_sets = experiment_jobs(
+      spec, true, 1001, 1,
+      {"agent_uavnav.hidden_units=128", "agent_uavnav.demo_candidates=0", "agent.gamma=0.9"});
+  const auto without = experiment_jobs(spec, true, 1001, 1, {"agent.gamma=0.9"});
+  ASSERT_EQ(from_file.size(), from_sets.size());
+  ASSERT_EQ(from_file.size(), without.size());
+  int uavnav_jobs = 0;
+  for (std::size_t k = 0; k < from_file.size(); ++k) {
+    SCOPED_TRACE(from_file[k].description);
+    EXPECT_EQ(from_file[k].key, from_sets[k].key);
+    EXPECT_TRUE(from_file[k].config == from_sets[k].config);
+    EXPECT_NE(from_file[k].config.scenario.num_points, 7);  // the axis value wins
+    EXPECT_EQ(from_file[k].config.agent.gamma, 0.9);        // and --set
+    EXPECT_EQ(from_file[k].config.agent_uavnav.hidden_units, 128);
+    if (from_file[k].algorithm == "uavnav") {
+      ++uavnav_jobs;
+      EXPECT_NE(from_file[k].key, without[k].key);
+    }
+  }
+  EXPECT_GT(uavnav_jobs, 0);
+  fs::remove(base);
+  try {
+    (void)experiment_jobs(spec, true, 1001, 1, {}, "/nonexistent/uavnav_base.toml");
+    ADD_FAILURE() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/uavnav_base.toml"), std::string::npos);
+  }
+}
+
+// A bad --base-config ends the command with status 2 before the output directory is made.
+TEST(Reproduce, BadBaseConfigIsAUsageErrorAndWritesNothing) {
+  const fs::path out = fresh_dir("bad_base_config");
+  const RunResult r = run_command(sweep(out, "--base-config /nonexistent/uavnav_base.toml"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/uavnav_base.toml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Reproduce, ShippedExperimentFilesLoad) {

@@ -36,6 +36,7 @@ struct ReproduceOptions {
   bool plot = true;
   bool progress_bar = false;
   std::vector<std::string> overrides;  // applied to every point
+  std::string base_config;             // TOML read over the defaults at every point ("": none)
   std::string python = "python3";
 };
 
