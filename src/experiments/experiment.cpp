@@ -366,23 +366,24 @@ std::vector<ExperimentSpec> load_experiments(const std::string& dir) {
 }
 
 Config point_config(const ExperimentSpec& spec, double axis_value,
-                    const std::vector<std::string>& extra_overrides,
-                    const std::string& base_config) {
-  std::vector<std::string> overrides = spec.overrides;
-  overrides.insert(overrides.end(), extra_overrides.begin(), extra_overrides.end());
-  overrides.push_back(spec.axis + "=" + format_axis_value(axis_value));
-  return make_config(base_config, overrides);
+                    const std::vector<std::string>& extra_overrides, const Config& base) {
+  Config config = base;
+  for (const std::string& o : spec.overrides) apply_override(config, o);
+  for (const std::string& o : extra_overrides) apply_override(config, o);
+  apply_override(config, spec.axis + "=" + format_axis_value(axis_value));
+  validate_config(config);
+  return config;
 }
 
 std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
                                      std::uint64_t base_seed, int seeds_override,
                                      const std::vector<std::string>& extra_overrides,
-                                     const std::string& base_config) {
+                                     const Config& base) {
   const Budget& budget = quick ? spec.quick : spec.budget;
   const int seeds = seeds_override > 0 ? seeds_override : budget.seeds;
   std::vector<JobSpec> jobs;
   for (double value : spec.values) {
-    Config config = point_config(spec, value, extra_overrides, base_config);
+    Config config = point_config(spec, value, extra_overrides, base);
     AgentConfig& uavnav = config.agent_uavnav;
     if (quick && uavnav.demo_episodes > 0 && uavnav.train_episodes > 0) {
       // --quick trains the uavnav agent on the quick budget; its demonstrations keep their
@@ -452,12 +453,12 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
 std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides,
-                                 const std::string& base_config) {
+                                 const Config& base) {
   std::vector<JobSpec> jobs;
   std::set<std::string> seen;
   for (const auto& spec : experiments) {
     for (auto& job :
-         experiment_jobs(spec, quick, base_seed, seeds_override, extra_overrides, base_config)) {
+         experiment_jobs(spec, quick, base_seed, seeds_override, extra_overrides, base)) {
       if (seen.insert(job.key).second) jobs.push_back(std::move(job));
     }
   }

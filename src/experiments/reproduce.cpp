@@ -80,10 +80,10 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     }
   }
   if (specs.empty()) throw ConfigError("no experiment selected");
-  if (!options.base_config.empty()) {  // a bad file fails before the output directory exists
-    Config parsed;
-    uavnav_config_schema().merge_file(parsed, options.base_config);
-  }
+  // Every point starts from this; read once, so a bad file fails before the output exists
+  // (validated per point, where the overrides can still repair it).
+  Config base;
+  if (!options.base_config.empty()) uavnav_config_schema().merge_file(base, options.base_config);
   // Refuse a plan too large to hold before building it (each job is a full config).
   constexpr std::size_t kMaxJobs = 100000;
   std::size_t planned = 0;
@@ -119,11 +119,11 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
 
   std::vector<std::vector<JobSpec>> per_experiment;
   for (const auto& s : specs) {
-    per_experiment.push_back(experiment_jobs(s, options.quick, options.seed, options.seeds,
-                                             options.overrides, options.base_config));
+    per_experiment.push_back(
+        experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides, base));
   }
-  const auto jobs = expand_jobs(specs, options.quick, options.seed, options.seeds,
-                                options.overrides, options.base_config);
+  const auto jobs =
+      expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides, base);
 
   RunnerOptions runner;
   runner.threads =

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "uavnav/core/atomic_file.hpp"
+#include "uavnav/core/config_schema.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/experiment.hpp"
@@ -223,19 +224,22 @@ TEST(Experiment, QuickRunsScaleTheDemonstrations) {
   }
 }
 
-// reproduce/sweep --base-config: the file is read over the defaults at every point, below the
-// experiment's own settings (the axis value here) and --set, so the jobs equal those of the
-// same keys given as --set, key for key; a bad file is refused.
+// reproduce/sweep --base-config: every point starts from the defaults with the file read over
+// them, below the experiment's own settings (the axis value here) and --set, so the jobs equal
+// those of the same keys given as --set, key for key.
 TEST(Experiment, BaseConfigIsReadBelowTheAxisAndTheOverrides) {
   const auto specs =
       load_experiments(std::string(UAVNAV_TEST_DATA_DIR) + "/../configs/experiments");
   const ExperimentSpec& spec = specs.front();
   ASSERT_EQ(spec.axis, "scenario.num_points");
-  const fs::path base = fs::temp_directory_path() / "uavnav_base_config_test.toml";
-  write_file_atomic(base.string(),
+  const fs::path file = fs::temp_directory_path() / "uavnav_base_config_test.toml";
+  write_file_atomic(file.string(),
                     "[agent_uavnav]\nhidden_units = 128\ndemo_candidates = 0\n"
                     "[scenario]\nnum_points = 7\n[agent]\ngamma = 0.5\n");
-  const auto from_file = experiment_jobs(spec, true, 1001, 1, {"agent.gamma=0.9"}, base.string());
+  Config base;  // as reproduce() reads it
+  uavnav_config_schema().merge_file(base, file.string());
+  fs::remove(file);
+  const auto from_file = experiment_jobs(spec, true, 1001, 1, {"agent.gamma=0.9"}, base);
   const auto from_sets = experiment_jobs(
       spec, true, 1001, 1,
       {"agent_uavnav.hidden_units=128", "agent_uavnav.demo_candidates=0", "agent.gamma=0.9"});
@@ -256,13 +260,20 @@ TEST(Experiment, BaseConfigIsReadBelowTheAxisAndTheOverrides) {
     }
   }
   EXPECT_GT(uavnav_jobs, 0);
-  fs::remove(base);
-  try {
-    (void)experiment_jobs(spec, true, 1001, 1, {}, "/nonexistent/uavnav_base.toml");
-    ADD_FAILURE() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/uavnav_base.toml"), std::string::npos);
-  }
+}
+
+// The command: a sweep with --base-config gives the outputs of the same key as --set, and the
+// file's key that the experiment's [overrides] also sets (num_devices) loses to it.
+TEST(Reproduce, BaseConfigRunEqualsTheSameKeyAsSet) {
+  const fs::path file = fs::temp_directory_path() / "uavnav_base_config_sweep.toml";
+  write_file_atomic(file.string(), "[mdp]\nalpha1 = 2.0\n[scenario]\nnum_devices = 50\n");
+  const fs::path with_file = fresh_dir("base_config_file"), with_set = fresh_dir("base_config_set");
+  const RunResult a = run_command(sweep(with_file, "--jobs 2 --base-config " + file.string()));
+  const RunResult b = run_command(sweep(with_set, "--jobs 2 --set mdp.alpha1=2"));
+  fs::remove(file);
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  expect_same_outputs(with_file, with_set);
 }
 
 // A bad --base-config ends the command with status 2 before the output directory is made.

@@ -78,12 +78,13 @@ struct JobSpec {
   std::string description;  // human-readable, for logs
 };
 
-// The jobs of one experiment in (axis value, algorithm, seed) order. base_config: a TOML file
-// read over the built-in defaults at every point, below everything else ("": none).
+// The jobs of one experiment in (axis value, algorithm, seed) order. base: the config every
+// point starts from, below everything else (the defaults, or those with a --base-config file
+// read over them).
 std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
                                      std::uint64_t base_seed, int seeds_override,
                                      const std::vector<std::string>& extra_overrides,
-                                     const std::string& base_config = "");
+                                     const Config& base = Config{});
 
 // The jobs of the given experiments, deduplicated by key, in a canonical order.
 // base_seed is the user's seed; seed s of every point is base_seed + s (the seed that
@@ -94,13 +95,12 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
 std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments, bool quick,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides,
-                                 const std::string& base_config = "");
+                                 const Config& base = Config{});
 
-// The config of an experiment point, validated: the defaults, then base_config (a TOML file;
-// "": none), the experiment's overrides, the extra overrides and the axis value, in order.
+// The config of an experiment point, validated: `base`, then the experiment's overrides, the
+// extra overrides and the axis value, in order.
 Config point_config(const ExperimentSpec& spec, double axis_value,
-                    const std::vector<std::string>& extra_overrides,
-                    const std::string& base_config = "");
+                    const std::vector<std::string>& extra_overrides, const Config& base = Config{});
 
 // Formats an axis value as in the files ("0.7", "14").
 std::string format_axis_value(double value);
