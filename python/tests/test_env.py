@@ -252,3 +252,22 @@ def test_numpy_reference_slot_equals_the_cpp_env():
     finally:
         sys.path.remove(str(bench))
     assert numpy_env.check(episodes=2, seed=4) <= 1e-9
+
+
+def test_planner_agreement_script_counts_the_planners_own_actions():
+    """scripts/planner_agreement.py: a second planner agrees on every slot; greedy-shaped on
+    fewer, and never more than its per-UAV moves."""
+    script = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "planner_agreement.py"
+    out = subprocess.run([sys.executable, str(script), "--seed", "2", "--episodes", "2",
+                          "--points", "8", "--set", "scenario.horizon_slots=20",
+                          "planner", "greedy-shaped"],
+                         check=True, capture_output=True, text=True, env=dict(os.environ)).stdout
+    rows = {line.split("|")[1].strip(): [float(x) for x in line.split("|")[2:4]]
+            for line in out.splitlines() if line.startswith("| ") and "policy" not in line}
+    assert "40 slots" in out
+    assert rows["planner"] == [1.0, 1.0]
+    joint, per_uav = rows["greedy-shaped"]
+    assert 0.0 < joint < 1.0 and joint <= per_uav <= 1.0
+    bad = subprocess.run([sys.executable, str(script), "--episodes", "0", "greedy"],
+                         capture_output=True, text=True, env=dict(os.environ))
+    assert bad.returncode == 2 and "--episodes = 0" in bad.stderr
