@@ -454,12 +454,19 @@ std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides,
                                  const Config& base) {
+  std::vector<std::vector<JobSpec>> per_experiment;
+  for (const auto& spec : experiments)
+    per_experiment.push_back(
+        experiment_jobs(spec, quick, base_seed, seeds_override, extra_overrides, base));
+  return unique_jobs(per_experiment);
+}
+
+std::vector<JobSpec> unique_jobs(const std::vector<std::vector<JobSpec>>& per_experiment) {
   std::vector<JobSpec> jobs;
   std::set<std::string> seen;
-  for (const auto& spec : experiments) {
-    for (auto& job :
-         experiment_jobs(spec, quick, base_seed, seeds_override, extra_overrides, base)) {
-      if (seen.insert(job.key).second) jobs.push_back(std::move(job));
+  for (const auto& experiment : per_experiment) {
+    for (const auto& job : experiment) {
+      if (seen.insert(job.key).second) jobs.push_back(job);
     }
   }
   return jobs;

@@ -122,8 +122,7 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     per_experiment.push_back(
         experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides, base));
   }
-  const auto jobs =
-      expand_jobs(specs, options.quick, options.seed, options.seeds, options.overrides, base);
+  const auto jobs = unique_jobs(per_experiment);
 
   RunnerOptions runner;
   runner.threads =
