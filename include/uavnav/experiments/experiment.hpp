@@ -85,9 +85,6 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
                                      std::uint64_t base_seed, int seeds_override,
                                      const std::vector<std::string>& extra_overrides,
                                      const Config& base = Config{});
-// The same from each experiment's experiment_jobs, already built: the first job of every key,
-// in order.
-std::vector<JobSpec> unique_jobs(const std::vector<std::vector<JobSpec>>& per_experiment);
 
 // The jobs of the given experiments, deduplicated by key, in a canonical order.
 // base_seed is the user's seed; seed s of every point is base_seed + s (the seed that
@@ -99,6 +96,9 @@ std::vector<JobSpec> expand_jobs(const std::vector<ExperimentSpec>& experiments,
                                  std::uint64_t base_seed, int seeds_override,
                                  const std::vector<std::string>& extra_overrides,
                                  const Config& base = Config{});
+// expand_jobs from each experiment's experiment_jobs, already built: the first job of every
+// key, in order.
+std::vector<JobSpec> unique_jobs(const std::vector<std::vector<JobSpec>>& per_experiment);
 
 // The config of an experiment point, validated: `base`, then the experiment's overrides, the
 // extra overrides and the axis value, in order.
