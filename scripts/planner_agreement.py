@@ -2,7 +2,10 @@
 """How often a policy picks the planner's action on the planner's own trajectories.
 
 The planner (docs/planner.md, its `[planner]` defaults) plays N test episodes of `--seed`'s
-graph, exactly those of `uavnav simulate --policy planner --seed S`; in every slot each policy
+graph, exactly those of `uavnav simulate --policy planner --seed S` (with `--on train`: the
+first N training episodes of `uavnav train --seed S` instead, whose first `demo_episodes` the
+teacher played, so with `--set planner.candidates=C` for the teacher's C it replays the
+demonstrations themselves); in every slot each policy
 given (a baseline name or a model directory of `uavnav train`, trained with the same seed) is
 asked for its action on the planner's state, and the planner's action is played. Prints, per
 policy, the share of slots in which its joint action equals the planner's and the share of
@@ -26,6 +29,8 @@ def main():
     parser.add_argument("--seed", type=int, default=1, help="run seed (graph and test episodes)")
     parser.add_argument("--episodes", type=int, default=20, help="test episodes (>= 1)")
     parser.add_argument("--points", type=int, default=14, help="|P| (scenario.num_points)")
+    parser.add_argument("--on", choices=("test", "train"), default="test",
+                        help="test episodes (as uavnav simulate) or training episodes 0..N-1")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="config override, as `uavnav simulate --set` (repeatable)")
     args = parser.parse_args()
@@ -49,9 +54,12 @@ def main():
     per_uav = [0] * len(policies)
     slots = 0
     planner_return = 0.0
-    env.reset(seed=args.seed)
     for episode in range(args.episodes):
-        if episode:
+        if args.on == "train":
+            env.reset(options={"training_episode": episode})
+        elif episode == 0:
+            env.reset(seed=args.seed)
+        else:
             env.reset()
         done = False
         while not done:
@@ -63,7 +71,7 @@ def main():
             slots += 1
             _, reward, done, _, _ = env.step(chosen)
             planner_return += reward
-    print(f"seed {args.seed}, |P| = {args.points}, {args.episodes} episodes, {slots} slots; "
+    print(f"seed {args.seed}, |P| = {args.points}, {args.episodes} {args.on} episodes, {slots} slots; "
           f"planner's mean return {planner_return / args.episodes:.2f}")
     print("| policy | joint action = planner's | UAV move = planner's |")
     print("|---|---|---|")

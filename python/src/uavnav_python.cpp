@@ -67,8 +67,11 @@ struct Slot {
   std::uint64_t episode_id = 0;  // increases at every reset (policies reseed on a change)
   bool started = false;
   bool needs_reset = false;  // vector env: reset at the next step (Gymnasium next-step mode)
+  // Set by reset_to_training_episode: the episode's seed, until the next reset.
+  std::optional<std::uint64_t> training_seed;
 
   void reset(const env::UavGame& game, std::optional<std::uint64_t> seed) {
+    training_seed.reset();
     if (seed) {
       base_seed = *seed;
       episode = 0;
@@ -85,7 +88,23 @@ struct Slot {
     }
     needs_reset = false;
   }
-  std::uint64_t current_episode_seed() const { return episode_seed(base_seed, index, episode); }
+  // Training episode `e` of run seed `run_seed`, as `uavnav train --seed` plays it
+  // (derive_seed(run_seed, kTrainEpisode, e)); the test-episode counter is left as it was.
+  void reset_to_training_episode(const env::UavGame& game, std::uint64_t run_seed,
+                                 std::uint64_t e) {
+    training_seed = derive_seed(run_seed, Stream::kTrainEpisode, e);
+    started = true;
+    ++episode_id;
+    if (!state) {
+      state = game.new_state(*training_seed);
+    } else {
+      game.reset(static_cast<env::State&>(*state), *training_seed);
+    }
+    needs_reset = false;
+  }
+  std::uint64_t current_episode_seed() const {
+    return training_seed ? *training_seed : episode_seed(base_seed, index, episode);
+  }
 };
 
 void write_observation(const env::UavState& state, ObsMode mode, float* out, int size) {
@@ -152,6 +171,10 @@ class Env {
 
   py::array_t<float> reset(std::optional<std::uint64_t> seed) {
     slot_.reset(scenario_.game(), seed);
+    return observation();
+  }
+  py::array_t<float> reset_to_training_episode(std::uint64_t e) {
+    slot_.reset_to_training_episode(scenario_.game(), scenario_.seed(), e);
     return observation();
   }
 
@@ -546,6 +569,7 @@ PYBIND11_MODULE(_uavnav, m) {
            py::arg("config_path"), py::arg("overrides"), py::arg("seed"), py::arg("index"),
            py::arg("obs_mode"))
       .def("reset", &Env::reset, py::arg("seed") = std::nullopt)
+      .def("reset_to_training_episode", &Env::reset_to_training_episode, py::arg("episode"))
       .def("step", &Env::step, py::arg("action"))
       .def("observation", &Env::observation)
       .def("mask", &Env::mask, py::arg("kind") = "valid")

@@ -1,4 +1,5 @@
 """The Python API against the command line and against itself (docs/python.md)."""
+import csv
 import json
 import os
 import pathlib
@@ -252,6 +253,44 @@ def test_numpy_reference_slot_equals_the_cpp_env():
     finally:
         sys.path.remove(str(bench))
     assert numpy_env.check(episodes=2, seed=4) <= 1e-9
+
+
+def test_training_episode_reset_replays_the_trainers_demonstrations(tmp_path):
+    """reset(options={"training_episode": e}) is episode e of `uavnav train --seed S`: the
+    teacher's demonstrations replayed here give the trainer's own training.csv metrics."""
+    model = tmp_path / "model"
+    sets = ["scenario.horizon_slots=20", "agent_uavnav.demo_episodes=2",
+            "agent_uavnav.demo_candidates=2"]
+    subprocess.run([CLI, "train", "--algo", "uavnav", "--points", "8", "--episodes", "2",
+                    "--seed", "2", "--quiet", "--out", str(model)]
+                   + [a for kv in sets for a in ("--set", kv)], check=True, capture_output=True)
+    with open(model / "training.csv") as f:
+        rows = list(csv.DictReader(f))
+    env = uavnav.UavRelayEnv(config=["scenario.num_points=8", "scenario.horizon_slots=20",
+                                     "planner.candidates=2"], seed=2)
+    teacher = uavnav.make_policy("planner", env)
+    for e in range(2):
+        env.reset(options={"training_episode": e})
+        done = False
+        while not done:
+            _, _, done, _, _ = env.step(teacher(env))
+        m = env.metrics()
+        assert m["mean_aoi"] == pytest.approx(float(rows[e]["mean_aoi"]), abs=1e-8)
+        assert m["mean_ee_normalised"] == pytest.approx(float(rows[e]["mean_ee"]), abs=1e-8)
+    # The test episodes go on where they were.
+    other = uavnav.UavRelayEnv(config=SMALL, seed=5)
+    fresh = uavnav.UavRelayEnv(config=SMALL, seed=5)
+    other.reset(seed=5)
+    fresh.reset(seed=5)
+    train_obs, _ = other.reset(options={"training_episode": 0})
+    after, _ = other.reset()
+    want, _ = fresh.reset()
+    assert np.array_equal(after, want) and not np.array_equal(train_obs, want)
+    for bad in ({"training_episode": -1}, {"training_episode": 1.5}, {"episode": 0}):
+        with pytest.raises(ValueError):
+            other.reset(options=bad)
+    with pytest.raises(ValueError):
+        other.reset(seed=3, options={"training_episode": 0})
 
 
 def test_planner_agreement_script_counts_the_planners_own_actions():

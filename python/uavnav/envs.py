@@ -127,8 +127,17 @@ class UavRelayEnv(_EnvBase):
         self.horizon = self._core.horizon
 
     def reset(self, seed=None, options=None):
+        """options={"training_episode": e}: training episode e of the run seed (the `seed` the
+        env was made with), exactly as `uavnav train --seed` plays it, instead of the next test
+        episode; a later reset() goes on with the test episodes."""
         if options:
-            raise ValueError(f"options = {options!r}: reset takes no options")
+            if set(options) != {"training_episode"} or seed is not None:
+                raise ValueError(f"options = {options!r}, seed = {seed!r}: reset takes only "
+                                 "options={'training_episode': e}, without a seed")
+            e = options["training_episode"]
+            if isinstance(e, bool) or not isinstance(e, int) or e < 0:
+                raise ValueError(f"options['training_episode'] = {e!r}: an int >= 0 expected")
+            return self._core.reset_to_training_episode(e), self._core.info()
         obs = self._core.reset(None if seed is None else _seed("seed", seed))
         return obs, self._core.info()
 
