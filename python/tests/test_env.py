@@ -310,3 +310,18 @@ def test_planner_agreement_script_counts_the_planners_own_actions():
     bad = subprocess.run([sys.executable, str(script), "--episodes", "0", "greedy"],
                          capture_output=True, text=True, env=dict(os.environ))
     assert bad.returncode == 2 and "--episodes = 0" in bad.stderr
+
+
+def test_imitation_probe_script_runs_when_torch_is_there():
+    """scripts/imitation_probe.py (optional: needs torch) on a tiny case; a bad count exits 2."""
+    pytest.importorskip("torch")
+    script = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "imitation_probe.py"
+    out = subprocess.run([sys.executable, str(script), "--seed", "2", "--points", "8",
+                          "--train-episodes", "2", "--test-episodes", "1", "--epochs", "3",
+                          "--hidden", "16", "--candidates", "2", "--layout",
+                          "--set", "scenario.horizon_slots=20"],
+                         check=True, capture_output=True, text=True, env=dict(os.environ)).stdout
+    assert "40 training slots, 20 test slots" in out and "accuracy" in out
+    bad = subprocess.run([sys.executable, str(script), "--epochs", "0"],
+                         capture_output=True, text=True, env=dict(os.environ))
+    assert bad.returncode == 2 and "--epochs = 0" in bad.stderr
