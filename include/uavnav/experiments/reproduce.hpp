@@ -36,7 +36,7 @@ struct ReproduceOptions {
   bool plot = true;
   bool progress_bar = false;
   std::vector<std::string> overrides;  // applied to every point
-  std::string base_config;             // TOML read over the defaults at every point ("": none)
+  std::string base_config;             // TOML read once over the defaults: every point starts there
   std::string python = "python3";
 };
 
