@@ -51,6 +51,7 @@ struct EvaluateArgs {
   bool json = false;
   std::string gap = "none";
   int threads = 0;
+  int search_candidates = 0;
 };
 
 }  // namespace
@@ -98,9 +99,16 @@ void register_agent_commands(CLI::App& app) {
   evaluate->add_flag("--json", e->json, "print JSON instead of a table");
   add_gap_option(evaluate, e->gap);
   add_threads_option(evaluate, e->threads, "the test episodes (and the --gap references')");
+  evaluate
+      ->add_option("--search-candidates", e->search_candidates,
+                   "test-time search: the rollout planner ([planner]) tries this many joint "
+                   "actions per decision, the model's choice first, and the model finishes "
+                   "every line; 0 = the model alone")
+      ->capture_default_str();
   evaluate->callback([e] {
     const experiments::EvaluateReport r = experiments::evaluate(
-        e->model, e->episodes, e->seed, experiments::parse_gap_references(e->gap), e->threads);
+        e->model, e->episodes, e->seed, experiments::parse_gap_references(e->gap), e->threads,
+        e->search_candidates);
     std::cout << (e->json ? experiments::evaluate_report_json(r)
                           : experiments::evaluate_report_table(r));
   });

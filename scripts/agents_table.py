@@ -10,7 +10,11 @@ episodes, then the paired gap over seeds (mean and 95% t-interval of the per-see
 differences) of each agent against each baseline, and the training wall times; writes
 everything to OUT/agents.json. Extra `--set key=value` arguments go to every command.
 The default seeds 1001-1010 were not used to tune anything (docs/agents.md, "Seeds").
-`--from-json` prints the tables of earlier runs; `--from-runs RUNS.json --points P` those of a
+`--search K ...` adds test-time search (docs/planner.md, "The agent as the rollout policy"): for
+each agent, `uavnav evaluate --search-candidates K` as the row AGENT+searchK, and for each K the
+planner with K candidates (`--set planner.candidates=K`) as the baseline row planner-cK, so
+every search is paired with the planner of the same budget; each row's evaluation wall time is
+kept too. `--from-json` prints the tables of earlier runs; `--from-runs RUNS.json --points P` those of a
 reproduction's jobs at one |P| (`uavnav reproduce` writes runs.json; nothing is run).
 """
 import argparse
@@ -19,6 +23,7 @@ import math
 import pathlib
 import subprocess
 import sys
+import time
 
 METRICS = [("cumulative_reward", "cumulative reward", 2), ("mean_aoi", "mean AoI", 3),
            ("mean_ee_normalised", "mean EE (norm.)", 3)]
@@ -39,12 +44,18 @@ def paired(diffs):
     return mean, T95[min(n - 1, 30) - 1] * sd / math.sqrt(n)
 
 
+def search_rows(agents, baselines, search):
+    """The agent and baseline rows, with those of --search K added."""
+    return (agents + [f"{a}+search{k}" for a in agents for k in search],
+            baselines + [f"planner-c{k}" for k in search])
+
+
 def run_json(cmd):
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
 
-def print_tables(rows, seeds, agents, baselines, timing):
+def print_tables(rows, seeds, agents, baselines, timing, eval_wall=None):
     print("| seed | policy | " + " | ".join(label for _, label, _ in METRICS) + " |")
     print("|---|---|" + "---|" * len(METRICS))
     for seed, policy, m in rows:
@@ -86,6 +97,11 @@ def print_tables(rows, seeds, agents, baselines, timing):
         if not walls:
             continue
         print(f"\n{agent} training wall time: {', '.join(f'{w:.1f}' for w in walls)} s")
+    if eval_wall:
+        print("\nTest wall time per seed (s, mean over the seeds):")
+        for policy in sorted({p for _, p in eval_wall}):
+            walls = [w for (_, p), w in eval_wall.items() if p == policy]
+            print(f"- {policy}: {sum(walls) / len(walls):.1f}")
 
 
 def main():
@@ -97,6 +113,9 @@ def main():
     ap.add_argument("--out", default="results/agents")
     ap.add_argument("--set", action="append", default=[], dest="sets")
     ap.add_argument("--agents", nargs="+", default=list(AGENTS))
+    ap.add_argument("--search", type=int, nargs="+", default=[], metavar="K",
+                    help="also evaluate each agent searching with K candidates per decision "
+                         "(AGENT+searchK) and the planner with K candidates (planner-cK)")
     ap.add_argument("--baselines", nargs="+", default=list(BASELINES),
                     help="policies of `uavnav simulate`; planner gives the gap to the planner")
     ap.add_argument("--reuse-models", action="store_true",
@@ -129,22 +148,32 @@ def main():
         print_tables(rows, seeds, agents, baselines, {})
         return 0
     if args.from_json:
-        rows, timing = [], {}
+        rows, timing, eval_wall = [], {}, {}
         for f in args.from_json:
             data = json.loads(pathlib.Path(f).read_text())
             rows += [(r["seed"], r["policy"], r["metrics"]) for r in data["rows"]]
             timing.update(data["training_wall_s"])
+            eval_wall.update({(r["seed"], r["policy"]): r["wall_s"] for r in data["rows"]
+                              if "wall_s" in r})
         rows.sort(key=lambda r: r[0])  # by seed, each seed in its file's order
         seeds = sorted({s for s, _, _ in rows})
-        agents = [a for a in args.agents if any(p == a for _, p, _ in rows)]
-        baselines = [b for b in args.baselines if any(p == b for _, p, _ in rows)]
-        print_tables(rows, seeds, agents, baselines, timing)
+        agents, baselines = search_rows(args.agents, args.baselines, args.search)
+        agents = [a for a in agents if any(p == a for _, p, _ in rows)]
+        baselines = [b for b in baselines if any(p == b for _, p, _ in rows)]
+        print_tables(rows, seeds, agents, baselines, timing, eval_wall)
         return 0
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sets = [x for s in args.sets for x in ("--set", s)]
     common = ["--points", str(args.points)] + sets
-    rows, timing = [], {}
+    rows, timing, eval_wall = [], {}, {}
+
+    def timed_row(seed, policy, cmd):
+        start = time.monotonic()
+        r = run_json(cmd)
+        eval_wall[(seed, policy)] = time.monotonic() - start
+        rows.append((seed, policy, r["metrics"]))
+
     for seed in args.seeds:
         for algo in args.agents:
             model = out / f"{algo}-{seed}"
@@ -165,18 +194,25 @@ def main():
                 subprocess.run(train, check=True, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
             timing[f"{algo}-{seed}"] = json.loads((model / "timing.json").read_text())["wall_s"]
-            r = run_json([args.uavnav, "evaluate", "--model", str(model), "--episodes",
-                          str(args.episodes), "--seed", str(seed), "--json"])
-            rows.append((seed, algo, r["metrics"]))
+            evaluate = [args.uavnav, "evaluate", "--model", str(model), "--episodes",
+                        str(args.episodes), "--seed", str(seed), "--json"]
+            timed_row(seed, algo, evaluate)
+            for k in args.search:
+                timed_row(seed, f"{algo}+search{k}", evaluate + ["--search-candidates", str(k)])
+        simulate = [args.uavnav, "simulate", "--episodes", str(args.episodes), "--seed",
+                    str(seed), "--json"] + common
         for policy in args.baselines:
-            r = run_json([args.uavnav, "simulate", "--policy", policy, "--episodes",
-                          str(args.episodes), "--seed", str(seed), "--json"] + common)
-            rows.append((seed, policy, r["metrics"]))
+            timed_row(seed, policy, simulate + ["--policy", policy])
+        for k in args.search:
+            timed_row(seed, f"planner-c{k}",
+                      simulate + ["--policy", "planner", "--set", f"planner.candidates={k}"])
     (out / "agents.json").write_text(json.dumps(
         {"points": args.points, "episodes": args.episodes, "sets": args.sets,
          "training_wall_s": timing,
-         "rows": [{"seed": s, "policy": p, "metrics": m} for s, p, m in rows]}, indent=1))
-    print_tables(rows, args.seeds, args.agents, args.baselines, timing)
+         "rows": [{"seed": s, "policy": p, "metrics": m, "wall_s": eval_wall[(s, p)]}
+                  for s, p, m in rows]}, indent=1))
+    agents, baselines = search_rows(args.agents, args.baselines, args.search)
+    print_tables(rows, args.seeds, agents, baselines, timing, eval_wall)
     return 0
 
 

@@ -493,8 +493,19 @@ class VectorEnv {
 // A baseline, the planner, the oracle or a trained model, acting on an Env.
 class Policy {
  public:
-  Policy(const std::string& spec, const Env& env)
-      : game_(env.scenario().game_ptr()), policy_(experiments::make_policy(spec, *game_)) {}
+  Policy(const std::string& spec, const Env& env, int search_candidates)
+      : game_(env.scenario().game_ptr()), policy_(experiments::make_policy(spec, *game_)) {
+    name_ = policy_->name();
+    if (search_candidates == 0) return;
+    experiments::check_search_candidates(search_candidates, "search_candidates");
+    if (!experiments::is_model_spec(spec)) {
+      throw ConfigError("search_candidates = " + std::to_string(search_candidates) +
+                        ": test-time search is for a trained model, and '" + spec +
+                        "' is not a model directory");
+    }
+    policy_ = experiments::with_search(std::move(policy_), game_->config(), search_candidates);
+    name_ = experiments::search_policy_name(name_, search_candidates);
+  }
   int act(const Env& env) {
     if (&env.scenario().game() != game_.get())
       throw std::invalid_argument("policy: made for another environment");
@@ -504,11 +515,12 @@ class Policy {
     }
     return policy_->select_action(env.state());
   }
-  std::string name() const { return policy_->name(); }
+  const std::string& name() const { return name_; }
 
  private:
   std::shared_ptr<const env::UavGame> game_;
   std::unique_ptr<env::Policy> policy_;
+  std::string name_;
   std::uint64_t episode_id_ = 0;
 };
 
@@ -622,8 +634,8 @@ PYBIND11_MODULE(_uavnav, m) {
           "moves_per_uav", [](const VectorEnv& v) { return v.scenario().game().moves_per_uav(); });
 
   py::class_<Policy>(m, "Policy")
-      .def(py::init<const std::string&, const Env&>(), py::arg("spec"), py::arg("env"),
-           py::keep_alive<1, 3>())
+      .def(py::init<const std::string&, const Env&, int>(), py::arg("spec"), py::arg("env"),
+           py::arg("search_candidates") = 0, py::keep_alive<1, 3>())
       .def("act", &Policy::act, py::arg("env"))
       .def_property_readonly("name", &Policy::name);
 

@@ -205,6 +205,25 @@ def test_policies_from_python_and_a_trained_model(tmp_path):
     want = cli_json("evaluate", "--model", str(model), "--episodes", "2", "--seed", "3")
     got = uavnav.simulate(str(model), episodes=2, seed=3, config={"scenario.num_points": 6})
     assert got["metrics"] == want["metrics"]
+    # Test-time search from Python plays `uavnav evaluate --search-candidates 3`'s episodes.
+    want = cli_json("evaluate", "--model", str(model), "--episodes", "2", "--seed", "3",
+                    "--search-candidates", "3")
+    searching = uavnav.make_policy(str(model), env, search_candidates=3)
+    assert searching.name == "dqn-replay+search3"
+    rewards = []
+    for k in range(2):
+        env.reset(seed=3) if k == 0 else env.reset()
+        done = False
+        while not done:
+            _, _, done, _, _ = env.step(searching(env))
+        rewards.append(env.metrics()["cumulative_reward"])
+    assert sum(rewards) / 2 == pytest.approx(want["metrics"]["cumulative_reward"]["mean"],
+                                             abs=1e-9)
+    with pytest.raises(ValueError, match="search_candidates = 2: test-time search is for a "
+                                         "trained model"):
+        uavnav.make_policy("greedy", env, search_candidates=2)
+    with pytest.raises(ValueError, match="search_candidates = -1"):
+        uavnav.make_policy(str(model), env, search_candidates=-1)
 
 
 def test_no_reference_leaks_over_100k_steps():

@@ -14,11 +14,14 @@ class Policy:
     """A policy of uavnav: policy(env) returns its joint action for the current state of a
     UavRelayEnv. spec: greedy, greedy-shaped, greedy-credit, patrol, random-safe, random, stay,
     planner, oracle, or a model directory written by `uavnav train`. Bound to one env at a time (a
-    model must fit the env's scenario and graph); called with another env it rebinds."""
+    model must fit the env's scenario and graph); called with another env it rebinds.
+    search_candidates > 0 (a model only): the model searches at test time, as `uavnav evaluate
+    --search-candidates K` (docs/planner.md, "The agent as the rollout policy")."""
 
-    def __init__(self, spec, env=None):
+    def __init__(self, spec, env=None, search_candidates=0):
         self.spec = str(spec)
         self.name = self.spec
+        self.search_candidates = int(search_candidates)
         self._env_core = None
         self._core = None
         if env is not None:
@@ -27,7 +30,7 @@ class Policy:
     def _bind(self, env):
         if not isinstance(env, UavRelayEnv):
             raise ValueError("env: expected a uavnav.UavRelayEnv")
-        self._core = _uavnav.Policy(self.spec, env._core)
+        self._core = _uavnav.Policy(self.spec, env._core, self.search_candidates)
         self._env_core = env._core
         self.name = self._core.name
 
@@ -37,9 +40,10 @@ class Policy:
         return self._core.act(env._core)
 
 
-def make_policy(spec, env):
-    """uavnav's policy `spec` for `env` (checked now: a bad spec raises ValueError)."""
-    return Policy(spec, env)
+def make_policy(spec, env, search_candidates=0):
+    """uavnav's policy `spec` for `env` (checked now: a bad spec raises ValueError);
+    search_candidates > 0: a model that searches at test time (Policy)."""
+    return Policy(spec, env, search_candidates)
 
 
 def _summary(values):

@@ -42,6 +42,7 @@ std::unique_ptr<Policy> make_planner(const UavGame& game) {
 void RolloutPlanner::begin_episode(std::uint64_t episode_seed) {
   episode_seed_ = episode_seed;
   base_.begin_episode(derive_seed(episode_seed, Stream::kPolicy));
+  if (rollout_policy_) rollout_policy_->begin_episode(derive_seed(episode_seed, Stream::kPolicy));
   plan_.clear();
   plan_start_ = -1;
 }
@@ -67,9 +68,13 @@ void RolloutPlanner::rank(const UavState& state, std::vector<Candidate>& out) {
       });
 }
 
+int RolloutPlanner::base_action(const UavState& state) {
+  return rollout_policy_ ? rollout_policy_->select_action(state) : base_.select_action(state);
+}
+
 double RolloutPlanner::finish(int slots, bool record, double total) {
   for (int played = 0; !sim_->is_terminal() && (slots <= 0 || played < slots); ++played) {
-    const int action = base_.select_action(*sim_);
+    const int action = base_action(*sim_);
     const double reward = sim_->apply_action(action);
     total += reward;
     if (record) {
@@ -238,6 +243,12 @@ int RolloutPlanner::select_action(const State& state) {
   }
   const int t = uav->time_slot();
   rank(*uav, candidates_);
+  if (rollout_policy_) {  // its own choice first: the first line is its own trajectory
+    const int own = rollout_policy_->select_action(*uav);
+    const auto it = std::find_if(candidates_.begin(), candidates_.end(),
+                                 [own](const Candidate& c) { return c.action == own; });
+    if (it != candidates_.end()) std::rotate(candidates_.begin(), it, it + 1);
+  }
 
   const bool full_depth = options_.depth_slots == 0;
   // The plan still applies when this is the slot it expects (the same episode, our action).

@@ -3,6 +3,9 @@
 
 #include <stdexcept>
 
+#include "uavnav/core/error.hpp"
+#include "uavnav/env/planner.hpp"
+
 namespace uavnav::experiments {
 
 ModelPolicy::ModelPolicy(rl::Mlp net, env::AgentView view, std::string name, rl::QHead head)
@@ -32,6 +35,28 @@ int ModelPolicy::select_action(const env::State& state) {
       head_.best_action(ws_.output().data(), ws_.input().data(), mask_, scratch_.data(), nullptr);
   if (a < 0) throw std::invalid_argument("ModelPolicy: no valid action");
   return a;
+}
+
+void check_search_candidates(int candidates, const std::string& option) {
+  if (candidates < 0 || candidates > kMaxJointActions) {
+    throw ConfigError(option + " = " + std::to_string(candidates) +
+                      ": allowed are 0 (no search) to " + std::to_string(kMaxJointActions) +
+                      " joint actions per decision");
+  }
+}
+
+std::unique_ptr<env::Policy> with_search(std::unique_ptr<env::Policy> agent, const Config& config,
+                                         int candidates) {
+  check_search_candidates(candidates);
+  if (candidates == 0) throw std::invalid_argument("with_search: candidates must be >= 1");
+  env::PlannerOptions options = env::planner_options(config);
+  options.method = env::PlannerMethod::kRollout;
+  options.candidates = candidates;
+  return std::make_unique<env::RolloutPlanner>(options, std::move(agent));
+}
+
+std::string search_policy_name(const std::string& agent, int candidates) {
+  return agent + "+search" + std::to_string(candidates);
 }
 
 }  // namespace uavnav::experiments

@@ -15,7 +15,9 @@
 namespace uavnav::experiments {
 
 EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
-                        const std::vector<std::string>& gap_references, int threads) {
+                        const std::vector<std::string>& gap_references, int threads,
+                        int search_candidates) {
+  check_search_candidates(search_candidates);
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
   if (threads < 0) throw ConfigError("--threads must be >= 0 (0: all cores)");
   const std::string path = model_file_path(model_dir);
@@ -31,11 +33,14 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
   const rl::QHead head = model_head(model.meta, game, path);
   const env::AgentView view = model_view(model.meta, path);
-  const PolicyFactory make = [&] {
-    return std::make_unique<ModelPolicy>(model.net, view, model.meta.algo, head);
+  const PolicyFactory make = [&]() -> std::unique_ptr<env::Policy> {
+    auto agent = std::make_unique<ModelPolicy>(model.net, view, model.meta.algo, head);
+    if (search_candidates == 0) return agent;
+    return with_search(std::move(agent), config, search_candidates);
   };
   SimulateReport& r = out.report;
-  r.policy = out.algo;
+  out.search_candidates = search_candidates;
+  r.policy = search_candidates == 0 ? out.algo : search_policy_name(out.algo, search_candidates);
   r.seed = seed;
   r.episodes = episodes;
   r.num_points = game.num_points();
@@ -55,6 +60,7 @@ std::string evaluate_report_json(const EvaluateReport& report) {
   out["algo"] = report.algo;
   out["train_seed"] = report.train_seed;
   out["train_episodes"] = report.train_episodes;
+  out["search_candidates"] = report.search_candidates;
   out.update(body);  // the simulate fields follow in their order ("command" is kept first)
   return out.dump(2) + "\n";
 }
@@ -62,8 +68,13 @@ std::string evaluate_report_json(const EvaluateReport& report) {
 std::string evaluate_report_table(const EvaluateReport& report) {
   return "model " + report.model + " (" + report.algo + ", trained " +
          std::to_string(report.train_episodes) + " episodes, seed " +
-         std::to_string(report.train_seed) + "); test seed " + std::to_string(report.report.seed) +
-         "\n" + simulate_report_table(report.report);
+         std::to_string(report.train_seed) + ")" +
+         (report.search_candidates == 0
+              ? std::string()
+              : ", searching with " + std::to_string(report.search_candidates) +
+                    " candidates per decision") +
+         "; test seed " + std::to_string(report.report.seed) + "\n" +
+         simulate_report_table(report.report);
 }
 
 }  // namespace uavnav::experiments

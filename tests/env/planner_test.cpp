@@ -145,6 +145,64 @@ TEST(RolloutPlanner, IsDeterministicAndDepthAndCandidatesAreBudgets) {
   EXPECT_GE(a.last_rollouts(), 1);
 }
 
+// Test-time search with another rollout policy (docs/planner.md, "The agent as the rollout
+// policy"). Plain greedy with first-index ties stands in for a trained agent: a function of
+// the state that often disagrees with greedy-shaped, the planner's own base policy.
+GreedyOptions plain_greedy() { return {TieBreak::kFirst, false}; }
+
+// Its choice leads the candidates, so one candidate plays it exactly, slot by slot.
+TEST(RolloutPlanner, WithOneCandidateARolloutPolicyPlaysAlone) {
+  const UavGame game(sized(10, 40), 3);
+  PlannerOptions options;
+  options.candidates = 1;
+  RolloutPlanner planner(options, std::make_unique<GreedyPolicy>(plain_greedy()));
+  GreedyPolicy alone(plain_greedy());
+  GreedyPolicy shaped(options.base);
+  int differs_from_shaped = 0;
+  for (std::uint64_t e = 0; e < 3; ++e) {
+    const std::uint64_t seed = derive_seed(5, Stream::kTestEpisode, e);
+    const Played a = play(game, alone, seed);
+    EXPECT_EQ(play(game, planner, seed).actions, a.actions) << "episode " << e;
+    differs_from_shaped += play(game, shaped, seed).actions != a.actions;
+  }
+  EXPECT_GT(differs_from_shaped, 0);  // else the test could not tell whose choice leads
+}
+
+// Fortified with the rollout policy: never below it on an episode, and above it on most.
+TEST(RolloutPlanner, NeverScoresBelowItsRolloutPolicyAtFullDepth) {
+  int strictly_better = 0, episodes = 0;
+  for (const int points : {6, 10, 14}) {
+    const UavGame game(sized(points, 30), 7);
+    PlannerOptions options;
+    options.candidates = 4;
+    RolloutPlanner planner(options, std::make_unique<GreedyPolicy>(plain_greedy()));
+    GreedyPolicy alone(plain_greedy());
+    for (std::uint64_t e = 0; e < 4; ++e) {
+      const std::uint64_t seed = derive_seed(11, Stream::kTestEpisode, e);
+      const Played p = play(game, planner, seed);
+      const Played b = play(game, alone, seed);
+      EXPECT_GE(p.return_, b.return_) << "points " << points << " episode " << e;
+      strictly_better += p.return_ > b.return_ + 1e-9;
+      ++episodes;
+    }
+  }
+  EXPECT_GE(strictly_better, episodes / 2);
+}
+
+// The planner's own base policy given as the rollout policy changes nothing: the same plumbing
+// (its choice is already first), the same actions.
+TEST(RolloutPlanner, ItsBasePolicyAsTheRolloutPolicyIsThePlainPlanner) {
+  const UavGame game(sized(14, 30), 2);
+  PlannerOptions options;
+  options.candidates = 4;
+  RolloutPlanner plain(options);
+  RolloutPlanner with(options, std::make_unique<GreedyPolicy>(options.base));
+  for (std::uint64_t e = 0; e < 3; ++e) {
+    const std::uint64_t seed = derive_seed(9, Stream::kTestEpisode, e);
+    EXPECT_EQ(play(game, with, seed).actions, play(game, plain, seed).actions) << "episode " << e;
+  }
+}
+
 TEST(RolloutPlanner, ConfigNamesTheBadBasePolicy) {
   Config config;
   config.planner.base_policy = "patrol";

@@ -14,6 +14,7 @@
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/env/uav_env.hpp"
+#include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/simulate.hpp"
 
@@ -191,6 +192,44 @@ TEST(Train, ModelPolicyAndEvaluation) {
   EXPECT_THROW(make_policy(dir.string(), env::UavGame(small_config(), 4)), InputError);
 }
 
+// Test-time search (--search-candidates): one candidate is the model alone, more never score
+// below it on an episode, the report names it, threads do not change it, and a bad count is a
+// ConfigError naming the option.
+TEST(Train, SearchAtTestTime) {
+  const auto dir = temp_dir("search");
+  train(options(dir, "uavnav", 3));
+  const EvaluateReport alone = evaluate(dir.string(), 4, 9);
+  const EvaluateReport one = evaluate(dir.string(), 4, 9, {}, 1, 1);
+  EXPECT_EQ(one.report.policy, "uavnav+search1");
+  EXPECT_EQ(one.search_candidates, 1);
+  for (std::size_t m = 0; m < alone.report.metrics.size(); ++m) {
+    EXPECT_EQ(one.report.metrics[m].value.mean, alone.report.metrics[m].value.mean)
+        << alone.report.metrics[m].name;
+  }
+  const EvaluateReport four = evaluate(dir.string(), 4, 9, {}, 1, 4);
+  EXPECT_EQ(evaluate_report_json(evaluate(dir.string(), 4, 9, {}, 3, 4)),
+            evaluate_report_json(four));
+  EXPECT_EQ(nlohmann::json::parse(evaluate_report_json(four))["search_candidates"], 4);
+  const env::UavGame game(small_config(), 3);
+  auto model = make_policy(dir.string(), game);
+  auto searching = with_search(make_policy(dir.string(), game), small_config(), 4);
+  const auto own = run_episodes(game, *model, 6, 9);
+  const auto searched = run_episodes(game, *searching, 6, 9);
+  int better = 0;
+  for (std::size_t k = 0; k < own.size(); ++k) {
+    EXPECT_GE(searched[k].cumulative_reward, own[k].cumulative_reward) << "episode " << k;
+    better += searched[k].cumulative_reward > own[k].cumulative_reward + 1e-9;
+  }
+  EXPECT_GT(better, 0);
+  try {
+    (void)evaluate(dir.string(), 4, 9, {}, 1, -1);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--search-candidates = -1"), std::string::npos);
+  }
+  EXPECT_THROW((void)evaluate(dir.string(), 4, 9, {}, 1, kMaxJointActions + 1), ConfigError);
+}
+
 // A model with a branching head acts through it: simulate and evaluate load it, its actions
 // are in the agents' set, and its [agent_uavnav] section is fixed.
 TEST(Train, BranchingModelActsThroughItsHead) {
@@ -285,6 +324,9 @@ TEST(TrainCli, TrainEvaluateSimulateAndRefusals) {
   EXPECT_EQ(cut.status, 2) << cut.out;
   EXPECT_NE(cut.out.find("truncated"), std::string::npos) << cut.out;
   EXPECT_EQ(run_cli("train --algo ppo --out " + d).status, 2);
+  const CliResult search = run_cli("evaluate --model " + d + " --search-candidates -3");
+  EXPECT_EQ(search.status, 2) << search.out;
+  EXPECT_NE(search.out.find("--search-candidates = -3"), std::string::npos) << search.out;
 }
 
 }  // namespace

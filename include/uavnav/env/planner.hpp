@@ -41,6 +41,14 @@ PlannerOptions planner_options(const Config& config);
 class RolloutPlanner : public Policy {
  public:
   explicit RolloutPlanner(PlannerOptions options) : options_(options), base_(options.base) {}
+  // Test-time search with another policy (a trained agent, docs/planner.md): every simulated
+  // line is finished by `rollout_policy` instead of options.base, and its choice at the
+  // current state leads the candidates (the rest in options.base's one-slot order), so with
+  // one candidate the planner plays that policy, and at full depth its return is never below
+  // that policy's. The policy must be a function of the state alone (deterministic, no
+  // memory across slots), as a trained agent is, because a line's continuation is reused.
+  RolloutPlanner(PlannerOptions options, std::unique_ptr<Policy> rollout_policy)
+      : options_(options), base_(options.base), rollout_policy_(std::move(rollout_policy)) {}
   void begin_episode(std::uint64_t episode_seed) override;
   int select_action(const State& state) override;
   std::string name() const override { return "planner"; }
@@ -79,8 +87,12 @@ class RolloutPlanner : public Policy {
   double search_rollout(const UavState& state, int known_action, double known_return);
   double search_mcts(const UavState& state);
 
+  // The policy that finishes the lines: rollout_policy_ when given, else base_.
+  int base_action(const UavState& state);
+
   PlannerOptions options_;
   GreedyPolicy base_;
+  std::unique_ptr<Policy> rollout_policy_;
   std::uint64_t episode_seed_ = 0;
   std::unique_ptr<UavState> sim_;
   std::vector<std::uint8_t> mask_;

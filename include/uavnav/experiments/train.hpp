@@ -118,15 +118,19 @@ std::unique_ptr<env::Policy> load_model_policy(const std::string& dir_or_file,
 // episodes derive_seed(seed, Stream::kTestEpisode, k), disjoint from training's
 // Stream::kTrainEpisode ones. report.seed is the test seed; report.gaps pairs the model with
 // each of gap_references (simulate.hpp) on the same episodes.
+// With search_candidates > 0 the model searches at test time (agent_env.hpp, with_search):
+// report.policy is then search_policy_name(algo, search_candidates).
 struct EvaluateReport {
   SimulateReport report;
   std::string model;  // the model file
   std::string algo;
   std::uint64_t train_seed = 0;
   std::int64_t train_episodes = 0;
+  int search_candidates = 0;
 };
 EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_t seed,
-                        const std::vector<std::string>& gap_references = {}, int threads = 1);
+                        const std::vector<std::string>& gap_references = {}, int threads = 1,
+                        int search_candidates = 0);
 std::string evaluate_report_json(const EvaluateReport& report);
 std::string evaluate_report_table(const EvaluateReport& report);
 
