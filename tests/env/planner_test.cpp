@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "uavnav/core/config.hpp"
@@ -33,6 +34,31 @@ Played play(const UavGame& game, Policy& policy, std::uint64_t episode_seed) {
   return out;
 }
 
+// Plays test episodes 0..episodes-1 of seed 11 with both policies: `search` must never score
+// below `alone`; returns on how many it scores above.
+int episodes_above(const UavGame& game, Policy& search, Policy& alone, int episodes) {
+  int above = 0;
+  for (int e = 0; e < episodes; ++e) {
+    const std::uint64_t seed = derive_seed(11, Stream::kTestEpisode, static_cast<std::uint64_t>(e));
+    const Played p = play(game, search, seed);
+    const Played b = play(game, alone, seed);
+    EXPECT_GE(p.return_, b.return_) << "episode " << e;
+    above += p.return_ > b.return_ + 1e-9;
+  }
+  return above;
+}
+
+// Both policies play the same actions on test episodes 0..episodes-1 of `seed`.
+void expect_same_actions(const UavGame& game, Policy& a, Policy& b, std::uint64_t seed,
+                         int episodes) {
+  for (int e = 0; e < episodes; ++e) {
+    const std::uint64_t episode_seed =
+        derive_seed(seed, Stream::kTestEpisode, static_cast<std::uint64_t>(e));
+    EXPECT_EQ(play(game, a, episode_seed).actions, play(game, b, episode_seed).actions)
+        << "episode " << e;
+  }
+}
+
 Config sized(int points, int horizon) {
   Config config;
   config.scenario.num_points = points;
@@ -56,14 +82,9 @@ TEST(RolloutPlanner, NeverScoresBelowItsBasePolicyAtFullDepth) {
       options.mcts_iterations = 8;
       RolloutPlanner planner(options);
       GreedyPolicy base(options.base);
-      for (std::uint64_t e = 0; e < 4; ++e) {
-        const std::uint64_t seed = derive_seed(11, Stream::kTestEpisode, e);
-        const Played p = play(game, planner, seed);
-        const Played b = play(game, base, seed);
-        EXPECT_GE(p.return_, b.return_) << "points " << points << " episode " << e;
-        strictly_better += p.return_ > b.return_ + 1e-9;
-        ++episodes;
-      }
+      SCOPED_TRACE("points " + std::to_string(points));
+      strictly_better += episodes_above(game, planner, base, 4);
+      episodes += 4;
     }
   }
   // The search must matter: on most of these episodes it finds a better trajectory.
@@ -78,10 +99,7 @@ TEST(RolloutPlanner, OneCandidateIsTheBasePolicy) {
   options.candidates = 1;
   RolloutPlanner planner(options);
   GreedyPolicy base(options.base);
-  for (std::uint64_t e = 0; e < 3; ++e) {
-    const std::uint64_t seed = derive_seed(5, Stream::kTestEpisode, e);
-    EXPECT_EQ(play(game, planner, seed).actions, play(game, base, seed).actions);
-  }
+  expect_same_actions(game, planner, base, 5, 3);
 }
 
 // mcts with one iteration opens only the base policy's choice and rolls the base policy out.
@@ -177,14 +195,9 @@ TEST(RolloutPlanner, NeverScoresBelowItsRolloutPolicyAtFullDepth) {
     options.candidates = 4;
     RolloutPlanner planner(options, std::make_unique<GreedyPolicy>(plain_greedy()));
     GreedyPolicy alone(plain_greedy());
-    for (std::uint64_t e = 0; e < 4; ++e) {
-      const std::uint64_t seed = derive_seed(11, Stream::kTestEpisode, e);
-      const Played p = play(game, planner, seed);
-      const Played b = play(game, alone, seed);
-      EXPECT_GE(p.return_, b.return_) << "points " << points << " episode " << e;
-      strictly_better += p.return_ > b.return_ + 1e-9;
-      ++episodes;
-    }
+    SCOPED_TRACE("points " + std::to_string(points));
+    strictly_better += episodes_above(game, planner, alone, 4);
+    episodes += 4;
   }
   EXPECT_GE(strictly_better, episodes / 2);
 }
@@ -197,10 +210,7 @@ TEST(RolloutPlanner, ItsBasePolicyAsTheRolloutPolicyIsThePlainPlanner) {
   options.candidates = 4;
   RolloutPlanner plain(options);
   RolloutPlanner with(options, std::make_unique<GreedyPolicy>(options.base));
-  for (std::uint64_t e = 0; e < 3; ++e) {
-    const std::uint64_t seed = derive_seed(9, Stream::kTestEpisode, e);
-    EXPECT_EQ(play(game, with, seed).actions, play(game, plain, seed).actions) << "episode " << e;
-  }
+  expect_same_actions(game, with, plain, 9, 3);
 }
 
 TEST(RolloutPlanner, ConfigNamesTheBadBasePolicy) {
