@@ -14,8 +14,9 @@ The default seeds 1001-1010 were not used to tune anything (docs/agents.md, "See
 each agent, `uavnav evaluate --search-candidates K` as the row AGENT+searchK, and for each K the
 planner with K candidates (`--set planner.candidates=K`) as the baseline row planner-cK, so
 every search is paired with the planner of the same budget; each row's evaluation wall time is
-kept too. `--from-json` prints the tables of earlier runs; `--from-runs RUNS.json --points P` those of a
-reproduction's jobs at one |P| (`uavnav reproduce` writes runs.json; nothing is run).
+kept too. `--from-json` prints the tables of earlier runs; `--from-runs RUNS.json --points P`
+those of a reproduction's jobs at one |P| (`uavnav reproduce` writes runs.json; nothing is
+run).
 """
 import argparse
 import json
