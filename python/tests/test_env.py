@@ -344,3 +344,63 @@ def test_imitation_probe_script_runs_when_torch_is_there():
     bad = subprocess.run([sys.executable, str(script), "--epochs", "0"],
                          capture_output=True, text=True, env=dict(os.environ))
     assert bad.returncode == 2 and "--epochs = 0" in bad.stderr
+
+
+def test_agents_table_search_rows_pair_each_search_with_the_planner_of_its_budget(tmp_path):
+    """scripts/agents_table.py --search: AGENT+search1 is the agent itself and planner-c1 is
+    greedy-shaped (one candidate plays the rollout policy); every row keeps its wall time, and
+    --from-json prints the same paired rows."""
+    script = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "agents_table.py"
+    tiny = ["--set", "scenario.horizon_slots=20", "--set", "agent_uavnav.train_episodes=4",
+            "--set", "agent_uavnav.demo_episodes=1", "--set", "agent_uavnav.learn_start_steps=20"]
+    subprocess.run([sys.executable, str(script), "--uavnav", CLI, "--points", "6", "--seeds",
+                    "11", "12", "--episodes", "3", "--agents", "uavnav", "--baselines",
+                    "greedy-shaped", "--search", "1", "2", "--out", str(tmp_path)] + tiny,
+                   check=True, capture_output=True, text=True)
+    data = json.loads((tmp_path / "agents.json").read_text())
+    rows = {(r["seed"], r["policy"]): r for r in data["rows"]}
+    for seed in (11, 12):
+        assert rows[(seed, "uavnav+search1")]["metrics"] == rows[(seed, "uavnav")]["metrics"]
+        assert rows[(seed, "planner-c1")]["metrics"] == rows[(seed, "greedy-shaped")]["metrics"]
+        assert (seed, "planner-c2") in rows
+    # Two candidates never score below the agent alone, and the search did run.
+    gains = [rows[(s, "uavnav+search2")]["metrics"]["cumulative_reward"]["mean"] -
+             rows[(s, "uavnav")]["metrics"]["cumulative_reward"]["mean"] for s in (11, 12)]
+    assert min(gains) >= -1e-9 and max(gains) > 0
+    assert all(r["wall_s"] >= 0 for r in data["rows"])
+    out = subprocess.run([sys.executable, str(script), "--from-json", str(tmp_path / "agents.json"),
+                          "--agents", "uavnav", "--baselines", "greedy-shaped", "--search", "1",
+                          "2"], check=True, capture_output=True, text=True).stdout
+    assert "| uavnav+search2 | planner-c2 |" in out and "Test wall time per seed" in out
+
+
+def test_search_frontier_draws_both_searches_and_refuses_rows_without_times(tmp_path):
+    """scripts/search_frontier.py (matplotlib): a PNG from agents_table.py --search rows; rows
+    without wall times, or one searcher with a single K, exit 2 and write nothing."""
+    pytest.importorskip("matplotlib")
+    plot = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "search_frontier.py"
+
+    def row(seed, policy, reward, wall):
+        return {"seed": seed, "policy": policy, "wall_s": wall,
+                "metrics": {"cumulative_reward": {"mean": reward + seed}}}
+
+    table = (("uavnav", 10, 0.1), ("uavnav+search2", 14, 2), ("planner-c2", 12, 1),
+             ("planner", 15, 10), ("greedy-shaped", 9, 0.1))
+    rows = [row(s, p, r, w) for s in (1, 2) for p, r, w in table]
+    (tmp_path / "a.json").write_text(json.dumps({"points": 14, "rows": rows}))
+    png = tmp_path / "f.png"
+    subprocess.run([sys.executable, str(plot), str(tmp_path / "a.json"), "--out", str(png)],
+                   check=True, capture_output=True, text=True)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for r in rows:
+        del r["wall_s"]
+    (tmp_path / "b.json").write_text(json.dumps({"points": 14, "rows": rows}))
+    bad = subprocess.run([sys.executable, str(plot), str(tmp_path / "b.json"), "--out",
+                          str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "no wall_s" in bad.stderr
+    one_k = [row(s, p, r, w) for s in (1, 2) for p, r, w in table if p != "planner"]
+    (tmp_path / "c.json").write_text(json.dumps({"points": 14, "rows": one_k}))
+    bad = subprocess.run([sys.executable, str(plot), str(tmp_path / "c.json"), "--out",
+                          str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "at least two K" in bad.stderr
+    assert not (tmp_path / "x.png").exists()
