@@ -150,8 +150,27 @@ Claim read_claim(const toml::table& t, const ExperimentSpec& spec, const std::st
 
 }  // namespace
 
+int search_candidates_of(const std::string& algorithm) {
+  static const std::string prefix = "uavnav+search";
+  if (algorithm.size() <= prefix.size() || algorithm.size() > prefix.size() + 4 ||
+      algorithm.compare(0, prefix.size(), prefix) != 0 || algorithm[prefix.size()] == '0') {
+    return 0;
+  }
+  int k = 0;
+  for (std::size_t i = prefix.size(); i < algorithm.size(); ++i) {
+    if (algorithm[i] < '0' || algorithm[i] > '9') return 0;
+    k = 10 * k + (algorithm[i] - '0');
+  }
+  return k <= kMaxJointActions ? k : 0;
+}
+
+std::string trained_algorithm(const std::string& algorithm) {
+  return search_candidates_of(algorithm) > 0 ? "uavnav" : algorithm;
+}
+
 bool is_learning_algorithm(const std::string& algorithm) {
-  return algorithm == "dqn-replay" || algorithm == "dqn" || algorithm == "uavnav";
+  return algorithm == "dqn-replay" || algorithm == "dqn" || algorithm == "uavnav" ||
+         search_candidates_of(algorithm) > 0;
 }
 
 bool is_reference_algorithm(const std::string& algorithm) {
@@ -228,8 +247,9 @@ ExperimentSpec load_experiment(const std::string& path) {
   if (spec.algorithms.empty()) fail(path, "algorithms must not be empty");
   const std::vector<std::string> known = known_algorithms();
   for (const auto& a : spec.algorithms) {
-    if (std::find(known.begin(), known.end(), a) == known.end()) {
-      fail(path, "algorithm '" + a + "' is not one of " + join(known));
+    if (std::find(known.begin(), known.end(), a) == known.end() && search_candidates_of(a) == 0) {
+      fail(path, "algorithm '" + a + "' is not one of " + join(known) +
+                     ", uavnav+searchK (K = 1.." + std::to_string(kMaxJointActions) + ")");
     }
   }
   spec.metrics = get_strings(*exp, "metrics", path, true);
@@ -415,6 +435,8 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
     const std::string planner_config_text = sections_text({"planner", "oracle"}, false);
     // greedy-credit decides on the uavnav agent's training reward (its EE credit weight).
     const std::string credit_config_text = sections_text({"agent_uavnav"}, false);
+    // uavnav+searchK: the uavnav agent's sections, and [planner] for the search at test time.
+    const std::string search_config_text = sections_text({"agent_uavnav", "planner"}, false);
     for (const auto& algorithm : spec.algorithms) {
       for (int s = 0; s < seeds; ++s) {
         JobSpec job;
@@ -424,13 +446,15 @@ std::vector<JobSpec> experiment_jobs(const ExperimentSpec& spec, bool quick,
         job.seed = base_seed + static_cast<std::uint64_t>(s);
         // The paper's agents train for the experiment's budget; the uavnav agent for its own
         // (agent_uavnav.train_episodes), except under --quick, a smoke test of the pipeline.
+        const bool uavnav_agent = trained_algorithm(algorithm) == "uavnav";
         job.train_episodes = !is_learning_algorithm(algorithm) ? 0
-                             : algorithm == "uavnav" && !quick ? config.agent_uavnav.train_episodes
+                             : uavnav_agent && !quick          ? config.agent_uavnav.train_episodes
                                                                : budget.train_episodes;
         job.test_episodes = budget.test_episodes;
         // Maps: test episode 0 of seed 0 at the paper's largest scenario.
         job.record_trajectory = s == 0 && config.scenario.num_points == 14;
         const std::string identity = (algorithm == "uavnav"               ? uavnav_config_text
+                                      : uavnav_agent                      ? search_config_text
                                       : algorithm == "greedy-credit"      ? credit_config_text
                                       : is_learning_algorithm(algorithm)  ? agent_config_text
                                       : is_reference_algorithm(algorithm) ? planner_config_text

@@ -67,10 +67,10 @@ double curve_return(const env::UavGame& game, const rl::Mlp& net, const env::Age
 
 // Algorithm 1, step 2 in memory, through the same AgentTraining as `uavnav train`: trains on
 // job.train_episodes episodes and returns the network acting greedily on Q (step 3), plus
-// the test-return curve.
+// the test-return curve; for uavnav+searchK the network searching with K candidates.
 std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec& job,
                                          nlohmann::json* curve) {
-  AgentTraining training(game, job.algorithm, job.train_episodes, job.seed);
+  AgentTraining training(game, trained_algorithm(job.algorithm), job.train_episodes, job.seed);
   rl::DqnAgent& agent = training.agent();
   const env::AgentView& view = training.view();
   const int every = std::max(1, job.train_episodes / kCurvePoints);
@@ -86,7 +86,10 @@ std::unique_ptr<env::Policy> train_agent(const env::UavGame& game, const JobSpec
                                                      job.algorithm, job.seed)}});
     }
   }
-  return std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm, agent.head());
+  auto policy = std::make_unique<ModelPolicy>(agent.online(), view, job.algorithm, agent.head());
+  const int candidates = search_candidates_of(job.algorithm);  // the curve is the agent's alone
+  if (candidates == 0) return policy;
+  return with_search(std::move(policy), job.config, candidates);
 }
 
 }  // namespace

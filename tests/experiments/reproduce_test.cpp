@@ -7,8 +7,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/config_schema.hpp"
@@ -283,6 +287,88 @@ TEST(Reproduce, BadBaseConfigIsAUsageErrorAndWritesNothing) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/uavnav_base.toml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// The tiny sweep with its algorithms replaced by `algorithms` (a TOML array's inside).
+std::string tiny_algorithms(const std::string& name, const std::string& algorithms) {
+  std::string text = read_file(sweep_file());
+  const std::string line =
+      "algorithms = [\"greedy\", \"random-safe\", \"dqn-replay\", \"planner\"]";
+  const std::size_t at = text.find(line);
+  if (at == std::string::npos) throw std::logic_error("tiny_sweep.toml: algorithms line moved");
+  text.replace(at, line.size(), "algorithms = [" + algorithms + "]");
+  const fs::path path = fs::temp_directory_path() / ("uavnav_experiment_" + name + ".toml");
+  write_file_atomic(path.string(), text);
+  return path.string();
+}
+
+// uavnav+searchK names its K exactly (1..4096, no leading zero); its job trains the uavnav
+// agent on that agent's budget and reads [planner] for the search, so its key follows it.
+TEST(Experiment, SearchAlgorithmsNameTheirCandidates) {
+  EXPECT_EQ(search_candidates_of("uavnav+search4"), 4);
+  EXPECT_EQ(search_candidates_of("uavnav+search4096"), 4096);
+  for (const char* bad :
+       {"uavnav", "uavnav+search", "uavnav+search0", "uavnav+search04", "uavnav+search4097",
+        "uavnav+search-1", "uavnav+search2x", "dqn+search2", "uavnav+search99999"}) {
+    EXPECT_EQ(search_candidates_of(bad), 0) << bad;
+  }
+  EXPECT_EQ(trained_algorithm("uavnav+search2"), "uavnav");
+  EXPECT_EQ(trained_algorithm("dqn"), "dqn");
+  EXPECT_TRUE(is_learning_algorithm("uavnav+search2"));
+  expect_refused(tiny_algorithms("search0", "\"greedy\", \"dqn-replay\", \"uavnav+search0\""),
+                 "uavnav+searchK");
+  const ExperimentSpec spec = load_experiment(
+      tiny_algorithms("search2", "\"greedy\", \"dqn-replay\", \"uavnav\", \"uavnav+search2\""));
+  const auto key = [&](const std::string& algorithm, const std::vector<std::string>& sets) {
+    for (const auto& j : experiment_jobs(spec, false, 1001, 1, sets)) {
+      if (j.algorithm == algorithm) {
+        EXPECT_EQ(j.train_episodes, j.config.agent_uavnav.train_episodes);
+        return j.key;
+      }
+    }
+    ADD_FAILURE() << "no job of " << algorithm;
+    return std::string();
+  };
+  const std::vector<std::string> alone = {"agent_uavnav.demo_episodes=0"};
+  EXPECT_NE(key("uavnav+search2", alone), key("uavnav", alone));
+  EXPECT_NE(key("uavnav+search2", alone),
+            key("uavnav+search2", {alone[0], "planner.depth_slots=5"}));
+  EXPECT_EQ(key("uavnav", alone), key("uavnav", {alone[0], "planner.depth_slots=5"}));
+}
+
+// A sweep's uavnav+searchK row: with K = 1 exactly the uavnav row's metrics (the same training,
+// the agent alone), with K = 3 never a lower return.
+TEST(Reproduce, SearchRowsAreTheAgentSearchingAtTestTime) {
+  const fs::path out = fresh_dir("search_rows");
+  const std::string file = tiny_algorithms(
+      "search_rows",
+      "\"greedy\", \"dqn-replay\", \"uavnav\", \"uavnav+search1\", \"uavnav+search3\"");
+  const RunResult r = run_command(
+      std::string(UAVNAV_CLI_PATH) + " sweep --config " + file + " --out " + out.string() +
+      " --no-plot --jobs 2 --set agent_uavnav.train_episodes=3 --set agent_uavnav.demo_episodes=1"
+      " --set agent_uavnav.learn_start_steps=20");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto runs = nlohmann::json::parse(read_file((out / "runs.json").string()));
+  std::map<std::string, std::map<std::string, nlohmann::json>> by_point;  // point+seed -> algo
+  for (const auto& job : runs) {
+    const std::string d = job["description"];
+    const std::string algorithm = job["algorithm"];
+    if (algorithm.rfind("uavnav", 0) != 0) continue;
+    const std::string point = d.substr(0, d.find(" uavnav")) + " " + job["seed"].dump();
+    by_point[point][algorithm] = job["metrics"];
+  }
+  ASSERT_EQ(by_point.size(), 4u);  // two sizes, two seeds
+  int better = 0;
+  for (const auto& [point, algos] : by_point) {
+    SCOPED_TRACE(point);
+    ASSERT_EQ(algos.size(), 3u);
+    EXPECT_EQ(algos.at("uavnav+search1"), algos.at("uavnav"));
+    const double alone = algos.at("uavnav")["cumulative_reward"];
+    const double searched = algos.at("uavnav+search3")["cumulative_reward"];
+    EXPECT_GE(searched, alone - 1e-9);
+    better += searched > alone + 1e-9;
+  }
+  EXPECT_GT(better, 0);
 }
 
 TEST(Reproduce, ShippedExperimentFilesLoad) {

@@ -60,8 +60,15 @@ ExperimentSpec load_experiment(const std::string& path);
 // Every *.toml under `dir`, sorted by name.
 std::vector<ExperimentSpec> load_experiments(const std::string& dir);
 
-// dqn-replay and dqn train; every other algorithm is a policy without learning.
+// dqn-replay, dqn, uavnav and uavnav+searchK train; every other algorithm is a policy without
+// learning.
 bool is_learning_algorithm(const std::string& algorithm);
+// "uavnav+searchK", K in 1..kMaxJointActions written without leading zeros: the uavnav agent,
+// trained exactly as "uavnav" is, then tested searching with K candidates per decision
+// (agent_env.hpp, with_search). Returns K, or 0 for any other name.
+int search_candidates_of(const std::string& algorithm);
+// The algorithm whose training a job runs: "uavnav" for uavnav+searchK, else the name itself.
+std::string trained_algorithm(const std::string& algorithm);
 // planner and oracle are references (docs/planner.md), not baselines: the report measures
 // every other algorithm's gap to them and never picks them as the strongest baseline.
 bool is_reference_algorithm(const std::string& algorithm);
