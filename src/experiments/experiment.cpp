@@ -152,16 +152,13 @@ Claim read_claim(const toml::table& t, const ExperimentSpec& spec, const std::st
 
 int search_candidates_of(const std::string& algorithm) {
   static const std::string prefix = "uavnav+search";
-  if (algorithm.size() <= prefix.size() || algorithm.size() > prefix.size() + 4 ||
-      algorithm.compare(0, prefix.size(), prefix) != 0 || algorithm[prefix.size()] == '0') {
-    return 0;
-  }
+  if (algorithm.rfind(prefix, 0) != 0) return 0;
+  const char* first = algorithm.data() + prefix.size();
+  const char* last = algorithm.data() + algorithm.size();
   int k = 0;
-  for (std::size_t i = prefix.size(); i < algorithm.size(); ++i) {
-    if (algorithm[i] < '0' || algorithm[i] > '9') return 0;
-    k = 10 * k + (algorithm[i] - '0');
-  }
-  return k <= kMaxJointActions ? k : 0;
+  const auto [end, error] = std::from_chars(first, last, k);
+  const bool canonical = first != last && *first != '0' && error == std::errc() && end == last;
+  return canonical && k >= 1 && k <= kMaxJointActions ? k : 0;
 }
 
 std::string trained_algorithm(const std::string& algorithm) {
