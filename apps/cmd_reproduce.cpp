@@ -28,7 +28,8 @@ void add_common(CLI::App* cmd, experiments::ReproduceOptions& o) {
                   "Where configs/experiments and scripts/plot_results.py are (default: "
                   "UAVNAV_DATA_DIR, else the install's share/uavnav, else the source tree)");
   add_seed_option(cmd, o.seed,
-                  "Base seed: a point's seeds are SEED, SEED+1, ... (1-6 tuned the defaults)");
+                  "Base seed: a point's seeds are SEED, SEED+1, ... (1-3 tuned the defaults; "
+                  "1001-1010 are validation seeds, docs/protocol.md)");
   cmd->add_flag("--quick", o.quick, "Small budget, for trying it out (minutes)");
   cmd->add_option("--set", o.overrides, "Override a config key at every point: KEY=VALUE");
   cmd->add_option("--base-config", o.base_config,

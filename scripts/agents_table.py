@@ -9,7 +9,8 @@ test episodes on the same graph). Prints a Markdown table of mean +- 95% CI over
 episodes, then the paired gap over seeds (mean and 95% t-interval of the per-seed
 differences) of each agent against each baseline, and the training wall times; writes
 everything to OUT/agents.json. Extra `--set key=value` arguments go to every command.
-The default seeds 1001-1010 were not used to tune anything (docs/agents.md, "Seeds").
+The default seeds 1001-1010 are a validation set (docs/protocol.md): they judged three
+successive uavnav defaults, so a uavnav result on them is a validation result.
 `--search K ...` adds test-time search (docs/planner.md, "The agent as the rollout policy"): for
 each agent, `uavnav evaluate --search-candidates K` as the row AGENT+searchK, and for each K the
 planner with K candidates (`--set planner.candidates=K`) as the baseline row planner-cK, so

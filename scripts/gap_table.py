@@ -8,7 +8,8 @@
 2. On small instances (|P| = 6; |U| = 1, T = 10 and |U| = 2, T = 6): the same with
    `--gap planner,oracle`.
 Prints Markdown tables (mean +- 95% CI over the episodes) and writes OUT/gaps.json. The
-default seed 1001 was not used to tune anything (docs/agents.md, "Seeds").
+default seed 1001 belongs to the validation set 1001-1010 (docs/protocol.md): no default of
+the planner or of a baseline was changed after a look at it, but it is no test seed.
 """
 import argparse
 import json
