@@ -24,6 +24,7 @@
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
 #include "uavnav/env/metrics.hpp"
+#include "uavnav/env/invalid_moves.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
@@ -93,7 +94,7 @@ struct Slot {
   void reset_to_training_episode(const env::UavGame& game, std::uint64_t run_seed,
                                  std::uint64_t e) {
     training_seed = derive_seed(run_seed, Stream::kTrainEpisode, e);
-    started = true;
+    // `started` stays: a later reset() plays the first test episode not yet played.
     ++episode_id;
     if (!state) {
       state = game.new_state(*training_seed);
@@ -116,8 +117,12 @@ void write_observation(const env::UavState& state, ObsMode mode, float* out, int
   }
 }
 
-void write_mask(const env::UavState& state, MaskKind kind, std::uint8_t* out, int size) {
-  const std::span<std::uint8_t> view(out, static_cast<std::size_t>(size));
+// Masks are int8 (0/1), the dtype of Gymnasium's sample(mask=...); the core writes uint8.
+using Mask = std::int8_t;
+
+void write_mask(const env::UavState& state, MaskKind kind, Mask* out, int size) {
+  const std::span<std::uint8_t> view(reinterpret_cast<std::uint8_t*>(out),
+                                     static_cast<std::size_t>(size));
   if (kind == MaskKind::kSafe) {
     state.safe_actions_mask(view);
   } else {
@@ -178,16 +183,32 @@ class Env {
     return observation();
   }
 
-  // (obs, reward, terminated, info) of one slot; ValueError for an invalid action.
-  py::tuple step(int action) {
+  // (obs, reward, terminated, info) of one slot. An action outside the action space raises
+  // ValueError; an invalid move of a UAV becomes stay (strict: raises instead).
+  py::tuple step(std::int64_t action, bool strict) {
     const env::UavState& s = state();
     if (s.is_terminal()) throw std::invalid_argument("step: the episode is over; call reset()");
-    if (!s.is_legal(action)) {
+    const int num_actions = scenario_.num_actions();
+    if (action < 0 || action >= num_actions) {
       throw std::invalid_argument("step: action = " + std::to_string(action) +
-                                  " is not a valid joint action now (see info['action_mask'])");
+                                  ": outside the action space, allowed 0.." +
+                                  std::to_string(num_actions - 1));
     }
-    const double reward = slot_.state->apply_action(action);
-    return py::make_tuple(observation(), reward, s.is_terminal(), step_info());
+    env::LegalisedAction played{static_cast<int>(action), 0};
+    if (!s.is_legal(played.joint_action)) {
+      if (strict) {
+        throw std::invalid_argument("step: action = " + std::to_string(action) +
+                                    " is not a valid joint action now (see info['action_mask']; "
+                                    "invalid_action = 'raise')");
+      }
+      played = env::with_invalid_moves_as_stay(s, played.joint_action);
+    }
+    const double reward = slot_.state->apply_legal_action(played.joint_action);
+    py::dict info = step_info();
+    info["played_action"] = played.joint_action;
+    info["invalid_action"] = played.invalid_moves > 0;
+    info["invalid_moves"] = played.invalid_moves;
+    return py::make_tuple(observation(), reward, s.is_terminal(), info);
   }
 
   py::array_t<float> observation() const {
@@ -195,8 +216,8 @@ class Env {
     write_observation(state(), scenario_.mode(), out.mutable_data(), scenario_.obs_size());
     return out;
   }
-  py::array_t<std::uint8_t> mask(const std::string& kind) const {
-    py::array_t<std::uint8_t> out(scenario_.num_actions());
+  py::array_t<Mask> mask(const std::string& kind) const {
+    py::array_t<Mask> out(scenario_.num_actions());
     write_mask(state(), parse_mask_kind(kind), out.mutable_data(), scenario_.num_actions());
     return out;
   }
@@ -205,7 +226,8 @@ class Env {
     const env::UavState& s = state();
     py::dict info;
     info["slot"] = s.time_slot();
-    info["episode_seed"] = slot_.current_episode_seed();
+    // np.uint64: a Python int >= 2^63 does not fit the int64 arrays of Gymnasium's vector info.
+    info["episode_seed"] = py::module_::import("numpy").attr("uint64")(slot_.current_episode_seed());
     info["action_mask"] = mask("valid");
     info["safe_action_mask"] = mask("safe");
     if (s.time_slot() > 0) {
@@ -354,22 +376,89 @@ class Pool {
   bool quit_ = false;
 };
 
+// The per-env quantities of a vector step, in Gymnasium's vector info format: one array per
+// key, filled in place by every call (docs/python.md, "VectorEnv").
+struct VectorInfo {
+  explicit VectorInfo(py::ssize_t n)
+      : present(n), has_step(n), slot(n), episode_seed(n), played_action(n), invalid_action(n),
+        invalid_moves(n), ee_bit_per_j(n), normalised_ee(n), mean_aoi(n), uplink_bits(n),
+        delivered_bits(n), energy_j(n), trajectory_violated(n), coverage_violated(n),
+        energy_violated(n), aoi_violated(n),
+        row{present.mutable_data(),          has_step.mutable_data(),
+            slot.mutable_data(),             episode_seed.mutable_data(),
+            played_action.mutable_data(),    invalid_action.mutable_data(),
+            invalid_moves.mutable_data(),    ee_bit_per_j.mutable_data(),
+            normalised_ee.mutable_data(),    mean_aoi.mutable_data(),
+            uplink_bits.mutable_data(),      delivered_bits.mutable_data(),
+            energy_j.mutable_data(),         trajectory_violated.mutable_data(),
+            coverage_violated.mutable_data(), energy_violated.mutable_data(),
+            aoi_violated.mutable_data()} {}
+  py::array_t<bool> present;   // the env reports this call (a partial reset reports some)
+  py::array_t<bool> has_step;  // the slot keys below exist: a step was played (slot >= 1)
+  py::array_t<std::int64_t> slot;
+  py::array_t<std::uint64_t> episode_seed;
+  py::array_t<std::int64_t> played_action;
+  py::array_t<bool> invalid_action;
+  py::array_t<std::int64_t> invalid_moves;
+  py::array_t<double> ee_bit_per_j, normalised_ee, mean_aoi, uplink_bits, delivered_bits,
+      energy_j;
+  py::array_t<bool> trajectory_violated, coverage_violated, energy_violated, aoi_violated;
+  // The arrays' data, taken once with the GIL held (the arrays never reallocate).
+  struct Row {
+    bool *present, *has_step;
+    std::int64_t* slot;
+    std::uint64_t* episode_seed;
+    std::int64_t* played_action;
+    bool* invalid_action;
+    std::int64_t* invalid_moves;
+    double *ee_bit_per_j, *normalised_ee, *mean_aoi, *uplink_bits, *delivered_bits, *energy_j;
+    bool *trajectory_violated, *coverage_violated, *energy_violated, *aoi_violated;
+  } row;
+
+  py::dict arrays() const {
+    py::dict d;
+    d["slot"] = slot;
+    d["episode_seed"] = episode_seed;
+    d["played_action"] = played_action;
+    d["invalid_action"] = invalid_action;
+    d["invalid_moves"] = invalid_moves;
+    d["ee_bit_per_j"] = ee_bit_per_j;
+    d["normalised_ee"] = normalised_ee;
+    d["mean_aoi"] = mean_aoi;
+    d["uplink_bits"] = uplink_bits;
+    d["delivered_bits"] = delivered_bits;
+    d["energy_j"] = energy_j;
+    d["trajectory_violated"] = trajectory_violated;
+    d["coverage_violated"] = coverage_violated;
+    d["energy_violated"] = energy_violated;
+    d["aoi_violated"] = aoi_violated;
+    return d;
+  }
+};
+
+// Checked before anything is built: a bad count must not start threads first.
+std::size_t checked_num_envs(int num_envs, int num_threads) {
+  if (num_envs < 1 || num_envs > 1000000)
+    throw ConfigError("num_envs = " + std::to_string(num_envs) + ": allowed 1..1000000");
+  if (num_threads < 1 || num_threads > 1024)
+    throw ConfigError("num_threads = " + std::to_string(num_threads) + ": allowed 1..1024");
+  return static_cast<std::size_t>(num_envs);
+}
+
 // N environments of one scenario stepped in C++ from one call (EnvPool-style). Env i is
 // Env(config, seed, index = i). Autoreset: Gymnasium's next-step mode.
 class VectorEnv {
  public:
   VectorEnv(int num_envs, const std::string& config_path, const std::vector<std::string>& overrides,
             std::uint64_t seed, int num_threads, const std::string& obs_mode,
-            const std::string& mask)
+            const std::string& mask, bool strict)
       // Many envs stepped in turn: small episodes with fast resets (the same numbers).
       : scenario_(config_path, overrides, seed, obs_mode, env::GainStorage::kOnDemand),
         mask_(parse_mask_kind(mask)),
-        pool_(num_threads) {
-    if (num_envs < 1 || num_envs > 1000000)
-      throw ConfigError("num_envs = " + std::to_string(num_envs) + ": allowed 1..1000000");
-    if (num_threads < 1 || num_threads > 1024)
-      throw ConfigError("num_threads = " + std::to_string(num_threads) + ": allowed 1..1024");
-    slots_.resize(static_cast<std::size_t>(num_envs));
+        strict_(strict),
+        slots_(checked_num_envs(num_envs, num_threads)),
+        pool_(num_threads),
+        info_(static_cast<py::ssize_t>(num_envs)) {
     legal_moves_.resize(slots_.size() * static_cast<std::size_t>(scenario_.game().num_uavs()));
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       slots_[i].base_seed = seed;
@@ -379,7 +468,7 @@ class VectorEnv {
     // page faults of fresh large arrays, per step).
     const auto n = static_cast<py::ssize_t>(slots_.size());
     obs_ = py::array_t<float>({n, static_cast<py::ssize_t>(scenario_.obs_size())});
-    masks_ = py::array_t<std::uint8_t>({n, static_cast<py::ssize_t>(scenario_.num_actions())});
+    masks_ = py::array_t<Mask>({n, static_cast<py::ssize_t>(scenario_.num_actions())});
     rewards_ = py::array_t<double>(n);
     terminated_ = py::array_t<bool>(n);
     truncated_ = py::array_t<bool>(n);
@@ -387,16 +476,40 @@ class VectorEnv {
 
   std::size_t size() const { return slots_.size(); }
 
-  // (obs [N, O], masks [N, A])
-  py::tuple reset(std::optional<std::uint64_t> seed) {
+  // (obs [N, O], masks [N, A]). seeds: none (each env's next episode), one (the base seed of
+  // every env) or N (env i's own base seed); reset_mask: only the envs marked (others keep
+  // their episode and are not reported in info).
+  py::tuple reset(const std::vector<std::uint64_t>& seeds, std::optional<py::array_t<bool>> mask) {
+    if (seeds.size() > 1 && seeds.size() != slots_.size()) {
+      throw std::invalid_argument("reset: seed has " + std::to_string(seeds.size()) +
+                                  " entries; one per env (" + std::to_string(slots_.size()) +
+                                  ") or a single int expected");
+    }
+    const bool* chosen = nullptr;
+    if (mask) {
+      if (mask->ndim() != 1 || static_cast<std::size_t>(mask->shape(0)) != slots_.size())
+        throw std::invalid_argument("reset: options['reset_mask'] must have shape (" +
+                                    std::to_string(slots_.size()) + ",)");
+      chosen = mask->data();
+    }
+    if (!reset_done_ && chosen != nullptr &&
+        std::any_of(chosen, chosen + slots_.size(), [](bool b) { return !b; })) {
+      throw std::invalid_argument("reset: the first reset must reset every env (reset_mask)");
+    }
     float* o = obs_.mutable_data();
-    std::uint8_t* m = masks_.mutable_data();
+    Mask* m = masks_.mutable_data();
+    bool* present = info_.row.present;
     {
       py::gil_scoped_release release;
       pool_.run(slots_.size(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
+          present[i] = chosen == nullptr || chosen[i];
+          if (!present[i]) continue;
+          std::optional<std::uint64_t> seed;
+          if (!seeds.empty()) seed = seeds.size() == 1 ? seeds[0] : seeds[i];
           slots_[i].reset(scenario_.game(), seed);
           fill(i, o, m);
+          fill_info(i, env::LegalisedAction{}, false);
         }
       });
     }
@@ -404,49 +517,73 @@ class VectorEnv {
     return py::make_tuple(obs_, masks_);
   }
 
-  // (obs, rewards, terminated, truncated, masks) for actions [N]
-  py::tuple step(py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> actions) {
+  // (obs, rewards, terminated, truncated, masks) for actions [N]. An action outside the
+  // action space raises ValueError naming its index before any env steps; an invalid move of
+  // a UAV becomes stay (strict: raises).
+  py::tuple step(py::array_t<std::int64_t, py::array::c_style> actions) {
     if (!reset_done_) throw std::logic_error("call reset() before step()");
     if (actions.ndim() != 1 || static_cast<std::size_t>(actions.shape(0)) != slots_.size()) {
       throw std::invalid_argument("step: actions must have shape (" +
                                   std::to_string(slots_.size()) + ",)");
     }
-    const std::int64_t* a = actions.data();
+    // A copy: the checks and the steps then read the same values, whatever the caller's array
+    // shares memory with (the env's own output buffers included).
+    played_.assign(actions.data(), actions.data() + slots_.size());
+    invalid_.assign(slots_.size(), 0);
     const int U = scenario_.game().num_uavs(), M = scenario_.game().moves_per_uav();
+    const std::int64_t A = scenario_.num_actions();
     for (std::size_t i = 0; i < slots_.size(); ++i) {
       if (slots_[i].needs_reset) continue;  // the action is ignored: this env resets
+      const std::int64_t a = played_[i];
+      if (a < 0 || a >= A) {
+        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
+                                    std::to_string(a) + ": outside the action space, allowed 0.." +
+                                    std::to_string(A - 1));
+      }
       // UavState::is_legal from the move counts fill() kept: this pass reads one small array
       // instead of every env's state (which the stepping pass then reads again).
-      bool legal = a[i] >= 0 && a[i] < scenario_.num_actions();
-      std::int64_t rest = a[i];
-      for (int u = 0; legal && u < U; ++u, rest /= M)
-        legal = rest % M < legal_moves_[i * static_cast<std::size_t>(U) + u];
-      if (!legal) {
-        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
-                                    std::to_string(a[i]) + " is not a valid joint action now");
+      std::int64_t rest = a, place = 1, legal = a;
+      int invalid = 0;
+      for (int u = 0; u < U; ++u, rest /= M, place *= M) {
+        const std::int64_t move = rest % M;
+        if (move >= legal_moves_[i * static_cast<std::size_t>(U) + u]) {
+          legal -= move * place;  // with_invalid_moves_as_stay, on the kept counts
+          ++invalid;
+        }
       }
+      if (invalid > 0 && strict_) {
+        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
+                                    std::to_string(a) +
+                                    " is not a valid joint action now (invalid_action = 'raise')");
+      }
+      played_[i] = legal;
+      invalid_[i] = invalid;
     }
     float* o = obs_.mutable_data();
-    std::uint8_t* m = masks_.mutable_data();
+    Mask* m = masks_.mutable_data();
     double* r = rewards_.mutable_data();
     bool* te = terminated_.mutable_data();
     bool* tr = truncated_.mutable_data();
+    bool* present = info_.row.present;
     {
       py::gil_scoped_release release;
       pool_.run(slots_.size(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
           Slot& s = slots_[i];
           tr[i] = false;
+          present[i] = true;
+          const bool stepped = !s.needs_reset;
           if (s.needs_reset) {
             s.reset(scenario_.game(), std::nullopt);
             r[i] = 0.0;
             te[i] = false;
           } else {
-            r[i] = s.state->apply_legal_action(static_cast<int>(a[i]));  // checked above
+            r[i] = s.state->apply_legal_action(static_cast<int>(played_[i]));  // checked above
             te[i] = s.state->is_terminal();
             s.needs_reset = te[i];
           }
           fill(i, o, m);
+          fill_info(i, env::LegalisedAction{static_cast<int>(played_[i]), invalid_[i]}, stepped);
         }
       });
     }
@@ -456,6 +593,10 @@ class VectorEnv {
   const Scenario& scenario() const { return scenario_; }
   py::dict metrics(std::size_t i) const { return metrics_dict(slot(i).state->metrics()); }
   std::uint64_t episode_seed_of(std::size_t i) const { return slot(i).current_episode_seed(); }
+  // The info arrays (the same objects every call; refilled in place).
+  py::dict info_arrays() const { return info_.arrays(); }
+  const py::array_t<bool>& info_present() const { return info_.present; }
+  const py::array_t<bool>& info_has_step() const { return info_.has_step; }
 
  private:
   const Slot& slot(std::size_t i) const {
@@ -463,29 +604,57 @@ class VectorEnv {
       throw std::out_of_range("env index " + std::to_string(i) + " out of range or not reset");
     return slots_[i];
   }
-  void fill(std::size_t i, float* obs, std::uint8_t* masks) {
+  void fill(std::size_t i, float* obs, Mask* masks) {
     const env::UavState& s = *slots_[i].state;
     const int O = scenario_.obs_size(), A = scenario_.num_actions(), U = s.num_uavs();
     for (int u = 0; u < U; ++u)
       legal_moves_[i * static_cast<std::size_t>(U) + u] = s.is_terminal() ? 0 : s.num_moves(u);
     write_observation(s, scenario_.mode(), obs + i * static_cast<std::size_t>(O), O);
-    std::uint8_t* mask = masks + i * static_cast<std::size_t>(A);
+    Mask* mask = masks + i * static_cast<std::size_t>(A);
     if (s.is_terminal()) {  // the next step resets it and ignores its action: allow stay
-      std::fill(mask, mask + A, std::uint8_t{0});
+      std::fill(mask, mask + A, Mask{0});
       mask[0] = 1;
     } else {
       write_mask(s, mask_, mask, A);
     }
   }
+  // Env i's info entries, as UavRelayEnv's info: the slot keys only after a step was played.
+  void fill_info(std::size_t i, env::LegalisedAction played, bool stepped) {
+    const Slot& slot = slots_[i];
+    const env::UavState& s = *slot.state;
+    VectorInfo::Row& row = info_.row;  // raw pointers: this runs without the GIL
+    row.slot[i] = s.time_slot();
+    row.episode_seed[i] = slot.current_episode_seed();
+    const bool has_step = stepped && s.time_slot() > 0;
+    row.has_step[i] = has_step;
+    row.played_action[i] = has_step ? played.joint_action : 0;
+    row.invalid_action[i] = has_step && played.invalid_moves > 0;
+    row.invalid_moves[i] = has_step ? played.invalid_moves : 0;
+    const env::StepRecord* r = has_step ? &s.last_step() : nullptr;
+    row.ee_bit_per_j[i] = r ? r->ee_bit_per_j : 0.0;
+    row.normalised_ee[i] = r ? r->normalised_ee : 0.0;
+    row.mean_aoi[i] = r ? r->mean_normalised_aoi : 0.0;
+    row.uplink_bits[i] = r ? r->uplink_bits : 0.0;
+    row.delivered_bits[i] = r ? r->delivered_bits : 0.0;
+    row.energy_j[i] = r ? r->energy_j : 0.0;
+    row.trajectory_violated[i] = r && r->trajectory_violated;
+    row.coverage_violated[i] = r && r->coverage_violated;
+    row.energy_violated[i] = r && r->energy_violated;
+    row.aoi_violated[i] = r && r->aoi_violated;
+  }
 
   Scenario scenario_;
   MaskKind mask_;
+  bool strict_;
   std::vector<Slot> slots_;
   std::vector<int> legal_moves_;  // [i * num_uavs + u]: UavState::num_moves(u) of env i now
+  std::vector<std::int64_t> played_;  // this step's actions, invalid moves made stay
+  std::vector<int> invalid_;          // this step's count of invalid moves, per env
   Pool pool_;
+  VectorInfo info_;
   bool reset_done_ = false;
   py::array_t<float> obs_;
-  py::array_t<std::uint8_t> masks_;
+  py::array_t<Mask> masks_;
   py::array_t<double> rewards_;
   py::array_t<bool> terminated_, truncated_;
 };
@@ -582,7 +751,7 @@ PYBIND11_MODULE(_uavnav, m) {
            py::arg("obs_mode"))
       .def("reset", &Env::reset, py::arg("seed") = std::nullopt)
       .def("reset_to_training_episode", &Env::reset_to_training_episode, py::arg("episode"))
-      .def("step", &Env::step, py::arg("action"))
+      .def("step", &Env::step, py::arg("action"), py::arg("strict"))
       .def("observation", &Env::observation)
       .def("mask", &Env::mask, py::arg("kind") = "valid")
       .def("info", &Env::step_info)
@@ -617,11 +786,14 @@ PYBIND11_MODULE(_uavnav, m) {
 
   py::class_<VectorEnv>(m, "VectorEnv")
       .def(py::init<int, const std::string&, const std::vector<std::string>&, std::uint64_t, int,
-                    const std::string&, const std::string&>(),
+                    const std::string&, const std::string&, bool>(),
            py::arg("num_envs"), py::arg("config_path"), py::arg("overrides"), py::arg("seed"),
-           py::arg("num_threads"), py::arg("obs_mode"), py::arg("mask"))
-      .def("reset", &VectorEnv::reset, py::arg("seed") = std::nullopt)
+           py::arg("num_threads"), py::arg("obs_mode"), py::arg("mask"), py::arg("strict"))
+      .def("reset", &VectorEnv::reset, py::arg("seeds"), py::arg("reset_mask") = std::nullopt)
       .def("step", &VectorEnv::step, py::arg("actions"))
+      .def("info_arrays", &VectorEnv::info_arrays)
+      .def_property_readonly("info_present", &VectorEnv::info_present)
+      .def_property_readonly("info_has_step", &VectorEnv::info_has_step)
       .def("metrics", &VectorEnv::metrics, py::arg("index"))
       .def("episode_seed", &VectorEnv::episode_seed_of, py::arg("index"))
       .def_property_readonly("num_envs", &VectorEnv::size)

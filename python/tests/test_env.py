@@ -29,7 +29,7 @@ def test_spaces_and_gymnasium_signatures():
     obs, info = env.reset()
     assert obs.shape == env.observation_space.shape and obs.dtype == np.float32
     assert np.all(obs >= 0) and np.all(obs <= 1)
-    assert info["action_mask"].shape == (125,) and info["action_mask"].dtype == np.uint8
+    assert info["action_mask"].shape == (125,) and info["action_mask"].dtype == np.int8
     a = int(np.flatnonzero(info["safe_action_mask"])[0])
     obs, reward, terminated, truncated, info = env.step(a)
     assert isinstance(reward, float) and terminated is False and truncated is False
@@ -124,19 +124,19 @@ def test_masks_and_autoreset():
     assert term.all()
     obs, rew, term, trunc, info = vec.step(np.zeros(2, dtype=np.int64))  # the reset step
     assert not term.any() and np.all(rew == 0.0)
-    bad = np.array([0, int(np.flatnonzero(info["action_mask"][1] == 0)[0])])
-    with pytest.raises(ValueError, match=r"actions\[1\]"):
-        vec.step(bad)
-    # Every action the valid mask refuses is refused (out-of-range ones too), and every one it
-    # allows is taken; the default mask (safe) is a subset of it.
+    # Every action the valid mask refuses is refused with invalid_action="raise" (out-of-range
+    # ones always), and every one it allows is taken; the default mask (safe) is a subset of it.
     valid = uavnav.VectorEnv(2, config={"scenario.num_points": 6, "scenario.horizon_slots": 3},
-                             seed=2, mask="valid")
+                             seed=2, mask="valid", invalid_action="raise")
     _, valid_info = valid.reset()
     assert np.all(valid_info["action_mask"] >= vec.reset(seed=2)[1]["action_mask"])
     allowed = valid_info["action_mask"][1]
     for a in list(np.flatnonzero(allowed == 0)) + [-1, 125, 2**40]:
         with pytest.raises(ValueError, match=r"actions\[1\]"):
             valid.step(np.array([0, a], dtype=np.int64))
+    for a in [-1, 125, 2**40]:  # outside the action space: refused under either rule
+        with pytest.raises(ValueError, match=r"actions\[1\].*outside the action space"):
+            vec.step(np.array([0, a], dtype=np.int64))
     for a in np.flatnonzero(allowed):
         valid.reset(seed=2)
         valid.step(np.array([0, a], dtype=np.int64))
@@ -155,11 +155,13 @@ def test_bad_arguments_raise_value_error_naming_the_key():
         uavnav.VectorEnv(0)
     with pytest.raises(ValueError, match="mask"):
         uavnav.VectorEnv(2, mask="some")
-    env = uavnav.UavRelayEnv(config=SMALL)
+    env = uavnav.UavRelayEnv(config=SMALL, invalid_action="raise")
     _, info = env.reset()
     invalid = int(np.flatnonzero(info["action_mask"] == 0)[0])
     with pytest.raises(ValueError, match=f"action = {invalid} "):
         env.step(invalid)
+    with pytest.raises(ValueError, match="invalid_action = 'skip'"):
+        uavnav.UavRelayEnv(config=SMALL, invalid_action="skip")
     with pytest.raises(ValueError, match="policy 'nope'"):
         uavnav.make_policy("nope", env)
     with pytest.raises(ValueError, match="scenario.num_uavs = 3"):
@@ -305,9 +307,11 @@ def test_training_episode_reset_replays_the_trainers_demonstrations(tmp_path):
     after, _ = other.reset()
     want, _ = fresh.reset()
     assert np.array_equal(after, want) and not np.array_equal(train_obs, want)
-    for bad in ({"training_episode": -1}, {"training_episode": 1.5}, {"episode": 0}):
+    for bad in ({"training_episode": -1}, {"training_episode": 1.5}, 1):
         with pytest.raises(ValueError):
             other.reset(options=bad)
+    with pytest.warns(UserWarning, match=r"options \['episode'\] ignored"):
+        other.reset(options={"episode": 0})
     with pytest.raises(ValueError):
         other.reset(seed=3, options={"training_episode": 0})
 

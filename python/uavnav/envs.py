@@ -1,64 +1,13 @@
-"""The single environment (Gymnasium 1.x semantics) and the batched vector environment."""
+"""The single environment (Gymnasium 1.x semantics)."""
+import warnings
+
 import numpy as np
 
 from . import _uavnav
 
-try:
-    import gymnasium as _gym
+from ._compat import Box, Discrete, EnvBase
 
-    _EnvBase = _gym.Env
-    Discrete = _gym.spaces.Discrete
-    Box = _gym.spaces.Box
-except ImportError:  # The same duck-typed API without Gymnasium.
-    _EnvBase = object
-
-    class Discrete:
-        """Like gymnasium.spaces.Discrete: actions 0 .. n-1."""
-
-        def __init__(self, n, seed=None):
-            self.n = int(n)
-            self.shape = ()
-            self.dtype = np.dtype(np.int64)
-            self.start = 0
-            self._rng = np.random.default_rng(seed)
-
-        def sample(self, mask=None):
-            if mask is None:
-                return int(self._rng.integers(self.n))
-            choices = np.flatnonzero(np.asarray(mask))
-            return int(self._rng.choice(choices)) if len(choices) else 0
-
-        def contains(self, x):
-            return isinstance(x, (int, np.integer)) and 0 <= int(x) < self.n
-
-        def seed(self, seed=None):
-            self._rng = np.random.default_rng(seed)
-
-        def __repr__(self):
-            return f"Discrete({self.n})"
-
-    class Box:
-        """Like gymnasium.spaces.Box: a box [low, high]^shape of `dtype`."""
-
-        def __init__(self, low, high, shape, dtype=np.float32, seed=None):
-            self.shape = tuple(shape)
-            self.dtype = np.dtype(dtype)
-            self.low = np.full(self.shape, low, dtype=self.dtype)
-            self.high = np.full(self.shape, high, dtype=self.dtype)
-            self._rng = np.random.default_rng(seed)
-
-        def sample(self):
-            return self._rng.uniform(self.low, self.high).astype(self.dtype)
-
-        def contains(self, x):
-            x = np.asarray(x)
-            return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
-
-        def seed(self, seed=None):
-            self._rng = np.random.default_rng(seed)
-
-        def __repr__(self):
-            return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+_UINT64_LIMIT = 2**64
 
 
 def _toml_value(value):
@@ -91,35 +40,75 @@ def config_args(config=None):
                      "'section.key=value' strings")
 
 
-def _seed(name, value):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise ValueError(f"{name} = {value!r}: expected a whole number >= 0")
+def whole_number(name, value, low=0, high=_UINT64_LIMIT - 1):
+    """`value` as an int in [low, high]; ValueError naming `name` for a bool, a float (even an
+    integral one), a complex or an out-of-range number: nothing is truncated or wrapped."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name} = {value!r}: expected a whole number (int or numpy integer) "
+                         f"in {low}..{high}")
+    if not low <= int(value) <= high:
+        raise ValueError(f"{name} = {value!r}: allowed {low}..{high}")
     return int(value)
 
 
-class UavRelayEnv(_EnvBase):
+def _seed(name, value):
+    return whole_number(name, value)
+
+
+def invalid_action_rule(value):
+    """True for strict ('raise'), False for 'stay' (docs/python.md, "Invalid actions")."""
+    if value not in ("stay", "raise"):
+        raise ValueError(f"invalid_action = {value!r}: allowed 'stay' (an invalid move of a UAV "
+                         "becomes stay, flagged in info) and 'raise' (ValueError)")
+    return value == "raise"
+
+
+def reset_options(options, known):
+    """`options` as a dict; keys outside `known` are ignored with a warning that names them
+    (Gymnasium and PettingZoo pass options through to every env)."""
+    if options is None:
+        return {}
+    if not isinstance(options, dict):
+        raise ValueError(f"options = {options!r}: expected a dict or None")
+    unknown = sorted(str(k) for k in options if k not in known)
+    if unknown:
+        warnings.warn(f"reset: options {unknown} ignored (uavnav reads "
+                      f"{sorted(known) or 'none'})", stacklevel=3)
+    return {k: v for k, v in options.items() if k in known}
+
+
+class UavRelayEnv(EnvBase):
     """One UAV relay episode after another, Gymnasium-style (docs/python.md).
 
     The trajectory graph comes from `seed` (as `uavnav simulate --seed`); episode k after
     reset(seed=S) is episode k of `uavnav simulate --seed S` (index 0). reward is eq. (19);
     terminated is True at the horizon T or when every battery is empty (T is part of the
     problem: (16) is scored there); truncated is always False. info carries the slot's EE,
-    AoI, the (15)-(18) flags, action_mask (valid joint actions) and safe_action_mask (the
+    AoI, the (15)-(18) flags, action_mask (valid joint actions, int8) and safe_action_mask (the
     agents' set A_{s_t}).
 
     obs_mode: "env" (the environment's observation, mdp.observation = rich or paper) or
-    "agent" (the DQN agents' features).
+    "agent" (the DQN agents' features). invalid_action: "stay" (default: a UAV whose move does
+    not exist now stays; info["invalid_action"] flags it and info["played_action"] is the joint
+    action played) or "raise" (ValueError).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
-    def __init__(self, config=None, seed=1, obs_mode="env", index=0, render_mode=None):
+    def __init__(self, config=None, seed=1, obs_mode="env", index=0, render_mode=None,
+                 invalid_action="stay"):
         path, overrides = config_args(config)
-        self._core = _uavnav.Env(path, overrides, _seed("seed", seed), _seed("index", index),
-                                 obs_mode)
+        self._strict = invalid_action_rule(invalid_action)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode = {render_mode!r}: allowed None, 'rgb_array'")
+        # The index shifts the episode stream by index * 2^32 (docs/python.md): keep it below
+        # 2^32 so that no two indices share a stream.
+        self._core = _uavnav.Env(path, overrides, _seed("seed", seed),
+                                 whole_number("index", index, 0, 2**32 - 1), obs_mode)
         self.render_mode = render_mode
+        self.invalid_action = invalid_action
         self.action_space = Discrete(self._core.num_actions)
         self.observation_space = Box(0.0, 1.0, (self._core.obs_size,), np.float32)
         self.num_uavs = self._core.num_uavs
@@ -129,20 +118,25 @@ class UavRelayEnv(_EnvBase):
     def reset(self, seed=None, options=None):
         """options={"training_episode": e}: training episode e of the run seed (the `seed` the
         env was made with), exactly as `uavnav train --seed` plays it, instead of the next test
-        episode; a later reset() goes on with the test episodes."""
-        if options:
-            if set(options) != {"training_episode"} or seed is not None:
-                raise ValueError(f"options = {options!r}, seed = {seed!r}: reset takes only "
-                                 "options={'training_episode': e}, without a seed")
-            e = options["training_episode"]
-            if isinstance(e, bool) or not isinstance(e, int) or e < 0:
-                raise ValueError(f"options['training_episode'] = {e!r}: an int >= 0 expected")
+        episode; a later reset() goes on with the test episodes. Other option keys are ignored
+        with a warning. seed also seeds np_random (Gymnasium's), which uavnav itself never
+        uses."""
+        options = reset_options(options, {"training_episode"})
+        if seed is not None:
+            seed = _seed("seed", seed)
+        super().reset(seed=seed)
+        if "training_episode" in options:
+            if seed is not None:
+                raise ValueError(f"options = {options!r}, seed = {seed!r}: a training episode "
+                                 "comes from the env's own run seed; give no seed with it")
+            e = whole_number("options['training_episode']", options["training_episode"])
             return self._core.reset_to_training_episode(e), self._core.info()
-        obs = self._core.reset(None if seed is None else _seed("seed", seed))
+        obs = self._core.reset(seed)
         return obs, self._core.info()
 
     def step(self, action):
-        obs, reward, terminated, info = self._core.step(int(action))
+        action = whole_number("action", action, 0, self.action_space.n - 1)
+        obs, reward, terminated, info = self._core.step(action, self._strict)
         return obs, reward, terminated, False, info
 
     def action_masks(self):
@@ -158,10 +152,8 @@ class UavRelayEnv(_EnvBase):
         return self._core.episode_seed
 
     def render(self):
+        """The map as an RGB array (also without render_mode="rgb_array", as before)."""
         return render_rgb(self._core.layout())
-
-    def close(self):
-        pass
 
 
 def render_rgb(layout, size=256):
@@ -188,54 +180,3 @@ def render_rgb(layout, size=256):
         r, c = px(*points[p])
         img[max(r - 4, 0):r + 5, max(c - 4, 0):c - 1] = (220, 30, 30)
     return img
-
-
-class VectorEnv:
-    """num_envs environments of one scenario, stepped in C++ from one call (EnvPool-style).
-
-    Env i is UavRelayEnv(config, seed, index=i): its episodes come from (seed, i), so results
-    do not depend on num_threads. step(actions) takes an int array of shape (num_envs,) and
-    returns numpy arrays that the next reset() or step() overwrites in place (copy=True
-    returns copies instead) (obs [N, O] float32, rewards [N] float64, terminated [N] bool,
-    truncated [N] bool, info) with info["action_mask"] [N, A] uint8 (mask = "safe": the
-    agents' set; "valid": every valid joint action). Autoreset follows Gymnasium's next-step
-    mode: the step after an env's episode ends resets it (its action is ignored) and returns
-    the new episode's first observation with reward 0. The mask returned with an episode's
-    last observation allows only action 0 (stay), since that action is ignored.
-    """
-
-    def __init__(self, num_envs, config=None, seed=1, num_threads=1, obs_mode="env",
-                 mask="safe", copy=False):
-        path, overrides = config_args(config)
-        self.copy = bool(copy)
-        self._core = _uavnav.VectorEnv(int(num_envs), path, overrides, _seed("seed", seed),
-                                       int(num_threads), obs_mode, mask)
-        self.num_envs = self._core.num_envs
-        # Joint action = sum over UAVs u of move_u * moves_per_uav**u (as UavRelayEnv).
-        self.num_uavs = self._core.num_uavs
-        self.moves_per_uav = self._core.moves_per_uav
-        self.single_action_space = Discrete(self._core.num_actions)
-        self.single_observation_space = Box(0.0, 1.0, (self._core.obs_size,), np.float32)
-        self.observation_space = Box(0.0, 1.0, (self.num_envs, self._core.obs_size), np.float32)
-
-    def reset(self, seed=None, options=None):
-        if options:
-            raise ValueError(f"options = {options!r}: reset takes no options")
-        obs, masks = self._core.reset(None if seed is None else _seed("seed", seed))
-        if self.copy:
-            obs, masks = obs.copy(), masks.copy()
-        return obs, {"action_mask": masks}
-
-    def step(self, actions):
-        out = self._core.step(np.asarray(actions))
-        if self.copy:
-            out = tuple(a.copy() for a in out)
-        obs, rewards, terminated, truncated, masks = out
-        return obs, rewards, terminated, truncated, {"action_mask": masks}
-
-    def metrics(self, index):
-        """Env `index`'s metrics of its current episode so far."""
-        return self._core.metrics(int(index))
-
-    def close(self):
-        pass
