@@ -39,3 +39,34 @@ if(NOT UAVNAV_SANITIZE)
   # whose ctest has no timings yet.
   set_tests_properties(Package.InstallMoveFindPackageAndReproduce PROPERTIES TIMEOUT 600 COST 1000)
 endif()
+
+# The seed protocol (docs/protocol.md): scripts/check_protocol.py on the source tree, and the
+# pytest that shows it failing on planted cases (scripts/tests/). Standard library and pytest
+# only: the first of UAVNAV_PYTHON, python3 on PATH and /usr/bin/python3 that imports pytest
+# runs them. Registered whenever tests are: without pytest (python3-pytest, which
+# scripts/bootstrap.sh installs) the pytest fails.
+set(protocol_candidates ${UAVNAV_PYTHON})
+find_program(protocol_python3 NAMES python3 NO_CACHE)
+list(APPEND protocol_candidates ${protocol_python3} /usr/bin/python3)
+set(protocol_python "")
+foreach(candidate IN LISTS protocol_candidates)
+  if(candidate AND EXISTS "${candidate}" AND NOT protocol_python)
+    execute_process(COMMAND "${candidate}" -c "import pytest"
+                    RESULT_VARIABLE has_pytest OUTPUT_QUIET ERROR_QUIET)
+    if(has_pytest EQUAL 0)
+      set(protocol_python "${candidate}")
+    endif()
+  endif()
+endforeach()
+if(NOT protocol_python)
+  message(WARNING "uavnav: no Python with pytest (tried: ${protocol_candidates}); "
+                  "Scripts.pytest will fail. scripts/bootstrap.sh installs python3-pytest.")
+  set(protocol_python python3)
+endif()
+add_test(NAME Scripts.check_protocol
+         COMMAND "${protocol_python}" ${PROJECT_SOURCE_DIR}/scripts/check_protocol.py
+                 --root ${PROJECT_SOURCE_DIR})
+add_test(NAME Scripts.pytest
+         COMMAND "${protocol_python}" -m pytest -q -p no:cacheprovider
+                 ${PROJECT_SOURCE_DIR}/scripts/tests)
+set_tests_properties(Scripts.check_protocol Scripts.pytest PROPERTIES TIMEOUT 120)
