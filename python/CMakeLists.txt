@@ -50,6 +50,23 @@ if(BUILD_TESTING AND NOT UAVNAV_SANITIZE)
   # Registered whenever the module is built: without pytest (python3-pytest) it fails.
   add_test(NAME Python.pytest
            COMMAND "${chosen}" -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # Gymnasium and PettingZoo for the conformance tests: the unmodified copies beside the
+  # project (../shared/vendor/python) where they exist; without them those tests skip.
+  set(UAVNAV_VENDOR_PYTHON "${PROJECT_SOURCE_DIR}/../shared/vendor/python" CACHE PATH
+      "Folder with gymnasium/ and pettingzoo/ for the Python conformance tests")
+  set(python_path "${PROJECT_BINARY_DIR}/python")
+  if(EXISTS "${UAVNAV_VENDOR_PYTHON}/gymnasium")
+    string(APPEND python_path ":${UAVNAV_VENDOR_PYTHON}")
+    message(STATUS "uavnav: Python conformance tests use ${UAVNAV_VENDOR_PYTHON}")
+  else()
+    message(STATUS "uavnav: no ${UAVNAV_VENDOR_PYTHON}: the Gymnasium/PettingZoo tests skip")
+  endif()
   set_tests_properties(Python.pytest PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;UAVNAV_CLI=$<TARGET_FILE:uavnav>")
+    ENVIRONMENT "PYTHONPATH=${python_path};UAVNAV_CLI=$<TARGET_FILE:uavnav>")
+  # The documented offline package install, once (a second build of the core: label slow).
+  add_test(NAME Python.install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh "${chosen}"
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  # COST: started first, beside the rest, in a fresh build whose ctest has no timings yet.
+  set_tests_properties(Python.install PROPERTIES LABELS slow TIMEOUT 900 COST 900)
 endif()

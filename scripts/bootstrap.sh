@@ -9,6 +9,8 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy
   python3-dev pybind11-dev python3-pytest
+  python3-cloudpickle python3-typing-extensions  # Gymnasium's needs (conformance tests)
+  python3-pip python3-venv python3-setuptools python3-wheel  # the package install test
 )
 
 missing=()

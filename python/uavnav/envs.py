@@ -90,7 +90,8 @@ class UavRelayEnv(EnvBase):
     agents' set A_{s_t}).
 
     obs_mode: "env" (the environment's observation, mdp.observation = rich or paper) or
-    "agent" (the DQN agents' features). invalid_action: "stay" (default: a UAV whose move does
+    "agent" (the DQN agents' features). mask: what info["action_mask"] marks, "valid" (every
+    valid joint action) or "safe" (A_{s_t}, as VectorEnv's default). invalid_action: "stay" (default: a UAV whose move does
     not exist now stays; info["invalid_action"] flags it and info["played_action"] is the joint
     action played) or "raise" (ValueError).
     """
@@ -98,9 +99,13 @@ class UavRelayEnv(EnvBase):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, config=None, seed=1, obs_mode="env", index=0, render_mode=None,
-                 invalid_action="stay"):
+                 invalid_action="stay", mask="valid"):
         path, overrides = config_args(config)
         self._strict = invalid_action_rule(invalid_action)
+        if mask not in ("valid", "safe"):
+            raise ValueError(f"mask = {mask!r}: allowed 'valid' (info['action_mask'] marks every "
+                             "valid joint action) and 'safe' (the agents' set A_{s_t})")
+        self._safe_mask = mask == "safe"
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode = {render_mode!r}: allowed None, 'rgb_array'")
         # The index shifts the episode stream by index * 2^32 (docs/python.md): keep it below
@@ -130,14 +135,19 @@ class UavRelayEnv(EnvBase):
                 raise ValueError(f"options = {options!r}, seed = {seed!r}: a training episode "
                                  "comes from the env's own run seed; give no seed with it")
             e = whole_number("options['training_episode']", options["training_episode"])
-            return self._core.reset_to_training_episode(e), self._core.info()
+            return self._core.reset_to_training_episode(e), self._info(self._core.info())
         obs = self._core.reset(seed)
-        return obs, self._core.info()
+        return obs, self._info(self._core.info())
 
     def step(self, action):
         action = whole_number("action", action, 0, self.action_space.n - 1)
         obs, reward, terminated, info = self._core.step(action, self._strict)
-        return obs, reward, terminated, False, info
+        return obs, reward, terminated, False, self._info(info)
+
+    def _info(self, info):
+        if self._safe_mask:
+            info["action_mask"] = info["safe_action_mask"]
+        return info
 
     def action_masks(self):
         """The agents' action set A_{s_t} (1 = allowed), as sb3-contrib's MaskablePPO asks."""

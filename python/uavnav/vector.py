@@ -52,6 +52,7 @@ class VectorEnv(VectorEnvBase):
         self.action_space = MultiDiscrete(np.full(self.num_envs, self._core.num_actions))
         self.observation_space = batched_box(self.single_observation_space, self.num_envs)
         self._info_arrays = self._core.info_arrays()
+        self._templates = None  # the info dicts' contents, built at the first call
         self._user_attrs = {}
 
     # -- Gymnasium's VectorEnv API -------------------------------------------------------
@@ -145,43 +146,45 @@ class VectorEnv(VectorEnvBase):
 
     def _actions(self, actions):
         a = np.asarray(actions)
+        if a.dtype == np.int64:  # the common case; the core copies it and checks each value
+            return a
         if a.dtype.kind not in "iu":
             raise ValueError(f"actions: dtype {a.dtype}: integer joint actions expected "
                              f"(shape ({self.num_envs},)); nothing is rounded")
-        if a.shape != (self.num_envs,):
-            raise ValueError(f"actions: shape {a.shape}: ({self.num_envs},) expected")
         if a.dtype.kind == "u" and a.size and int(a.max()) > _INT64_MAX:
             raise ValueError(f"actions: {int(a.max())} is outside the action space, allowed "
                              f"0..{self.single_action_space.n - 1}")
-        return np.ascontiguousarray(a, dtype=np.int64)
+        return a.astype(np.int64)
 
     def _info(self, masks, stepped):
         """Gymnasium's vector info (each key with its `_key` flags), as SyncVectorEnv over
-        UavRelayEnv builds it: the slot keys only for envs that played a step."""
-        present = self._core.info_present
-        arrays = self._info_arrays
-        keys = ["slot", "episode_seed"]
-        info = {}
-        for key in keys:
-            info[key], info["_" + key] = arrays[key], present
-        info["action_mask"], info["_action_mask"] = masks, present
-        if stepped:
-            has_step = self._core.info_has_step
-            if has_step.any():
-                for key in _STEP_KEYS:
-                    info[key], info["_" + key] = arrays[key], has_step
+        UavRelayEnv builds it: the slot keys only for envs that played a step. The arrays are
+        the core's, refilled in place; the dict is new at every call (wrappers add keys)."""
+        if self._templates is None:
+            present, has_step = self._core.info_present, self._core.info_has_step
+            base = {"action_mask": masks, "_action_mask": present}
+            for key in ("slot", "episode_seed"):
+                base[key], base["_" + key] = self._info_arrays[key], present
+            full = dict(base)
+            for key in _STEP_KEYS:
+                full[key], full["_" + key] = self._info_arrays[key], has_step
+            self._templates = (base, full, has_step)
+        base, full, has_step = self._templates
+        info = dict(full) if stepped and has_step.any() else dict(base)
         if self.copy:
             info = {k: v.copy() for k, v in info.items()}
         return info
 
 
-def make_vector_env(num_envs, render_mode=None, copy=True, **kwargs):
+def make_vector_env(num_envs, render_mode=None, copy=True, mask="valid", **kwargs):
     """gymnasium.make_vec("uavnav/UavRelay-v0", num_envs) (vector_entry_point): a VectorEnv
-    whose arrays are copies by default, as a Gymnasium user expects."""
+    whose arrays are copies by default, as a Gymnasium user expects, and whose
+    info["action_mask"] is UavRelayEnv's (mask="valid" unless given), so that every
+    vectorization mode gives the same info."""
     if render_mode is not None:
         raise ValueError(f"render_mode = {render_mode!r}: uavnav.VectorEnv renders nothing; "
                          "use vectorization_mode='sync' for rgb_array frames")
     if "max_episode_steps" in kwargs:
         raise ValueError(f"max_episode_steps = {kwargs['max_episode_steps']!r}: the episode "
                          "length is the config's scenario.horizon_slots (part of the problem)")
-    return VectorEnv(num_envs, copy=copy, **kwargs)
+    return VectorEnv(num_envs, copy=copy, mask=mask, **kwargs)
