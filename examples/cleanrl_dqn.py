@@ -50,7 +50,8 @@ def masked_argmax(q_values, mask):
 
 def train(envs, hp, seed, log=print):
     """Trains a Q-network on `envs` (a Gymnasium vector env with info["action_mask"]);
-    returns it. The budget is hp.total_steps env steps."""
+    returns it, with its count of gradient steps as .gradient_steps. The budget is
+    hp.total_steps env steps."""
     rng = np.random.default_rng(seed)
     torch.manual_seed(seed)
     n = envs.num_envs
@@ -111,6 +112,7 @@ def train(envs, hp, seed, log=print):
             if log and returns:
                 log(f"step {step + n:7d}  eps {eps:.2f}  updates {updates:6d}  "
                     f"return (last 50) {np.mean(returns[-50:]):8.3f}  {time.time() - t0:5.1f} s")
+    q.gradient_steps = updates
     return q
 
 
@@ -173,7 +175,8 @@ def main():
     returns = evaluate_episodes(gym.make("uavnav:uavnav/UavRelay-v0", **kwargs), q,
                                 args.test_episodes, seed=args.seed)
     print(f"RESULT cleanrl-dqn return {np.mean(returns):.3f} (sd {np.std(returns):.3f}) over "
-          f"{args.test_episodes} test episodes, {args.steps} training steps")
+          f"{args.test_episodes} test episodes, {args.steps} training steps, "
+          f"{q.gradient_steps} gradient steps")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <atomic>
 #include <barrier>
 #include <chrono>
 #include <cmath>
@@ -23,8 +24,8 @@
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
-#include "uavnav/env/metrics.hpp"
 #include "uavnav/env/invalid_moves.hpp"
+#include "uavnav/env/metrics.hpp"
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
@@ -117,6 +118,62 @@ void write_observation(const env::UavState& state, ObsMode mode, float* out, int
   }
 }
 
+// numpy.uint64, looked up once (a lookup per step costs more than the rest of the info). Kept
+// for the life of the process: no destructor runs after the interpreter is gone.
+const py::object& numpy_uint64() {
+  static const py::object* type = new py::object(py::module_::import("numpy").attr("uint64"));
+  return *type;
+}
+
+// The single env's info keys, as interned Python strings made once (a key string built per
+// step costs as much as its value).
+enum InfoKey {
+  k_slot,
+  k_episode_seed,
+  k_action_mask,
+  k_safe_action_mask,
+  k_ee_bit_per_j,
+  k_normalised_ee,
+  k_mean_aoi,
+  k_uplink_bits,
+  k_delivered_bits,
+  k_energy_j,
+  k_trajectory_violated,
+  k_coverage_violated,
+  k_energy_violated,
+  k_aoi_violated,
+  k_played_action,
+  k_invalid_action,
+  k_invalid_moves,
+  kNumInfoKeys
+};
+const py::object& info_key(InfoKey key) {
+  static const std::vector<py::object>* keys = [] {
+    const char* names[kNumInfoKeys] = {"slot",
+                                       "episode_seed",
+                                       "action_mask",
+                                       "safe_action_mask",
+                                       "ee_bit_per_j",
+                                       "normalised_ee",
+                                       "mean_aoi",
+                                       "uplink_bits",
+                                       "delivered_bits",
+                                       "energy_j",
+                                       "trajectory_violated",
+                                       "coverage_violated",
+                                       "energy_violated",
+                                       "aoi_violated",
+                                       "played_action",
+                                       "invalid_action",
+                                       "invalid_moves"};
+    auto* out = new std::vector<py::object>;
+    for (const char* name : names)
+      out->push_back(py::reinterpret_steal<py::object>(PyUnicode_InternFromString(name)));
+    return out;
+  }();
+  return (*keys)[key];
+}
+
 // Masks are int8 (0/1), the dtype of Gymnasium's sample(mask=...); the core writes uint8.
 using Mask = std::int8_t;
 
@@ -205,9 +262,9 @@ class Env {
     }
     const double reward = slot_.state->apply_legal_action(played.joint_action);
     py::dict info = step_info();
-    info["played_action"] = played.joint_action;
-    info["invalid_action"] = played.invalid_moves > 0;
-    info["invalid_moves"] = played.invalid_moves;
+    info[info_key(k_played_action)] = played.joint_action;
+    info[info_key(k_invalid_action)] = played.invalid_moves > 0;
+    info[info_key(k_invalid_moves)] = played.invalid_moves;
     return py::make_tuple(observation(), reward, s.is_terminal(), info);
   }
 
@@ -225,23 +282,23 @@ class Env {
   py::dict step_info() const {
     const env::UavState& s = state();
     py::dict info;
-    info["slot"] = s.time_slot();
+    info[info_key(k_slot)] = s.time_slot();
     // np.uint64: a Python int >= 2^63 does not fit the int64 arrays of Gymnasium's vector info.
-    info["episode_seed"] = py::module_::import("numpy").attr("uint64")(slot_.current_episode_seed());
-    info["action_mask"] = mask("valid");
-    info["safe_action_mask"] = mask("safe");
+    info[info_key(k_episode_seed)] = numpy_uint64()(slot_.current_episode_seed());
+    info[info_key(k_action_mask)] = mask("valid");
+    info[info_key(k_safe_action_mask)] = mask("safe");
     if (s.time_slot() > 0) {
       const env::StepRecord& r = s.last_step();
-      info["ee_bit_per_j"] = r.ee_bit_per_j;
-      info["normalised_ee"] = r.normalised_ee;
-      info["mean_aoi"] = r.mean_normalised_aoi;
-      info["uplink_bits"] = r.uplink_bits;
-      info["delivered_bits"] = r.delivered_bits;
-      info["energy_j"] = r.energy_j;
-      info["trajectory_violated"] = r.trajectory_violated;
-      info["coverage_violated"] = r.coverage_violated;
-      info["energy_violated"] = r.energy_violated;
-      info["aoi_violated"] = r.aoi_violated;
+      info[info_key(k_ee_bit_per_j)] = r.ee_bit_per_j;
+      info[info_key(k_normalised_ee)] = r.normalised_ee;
+      info[info_key(k_mean_aoi)] = r.mean_normalised_aoi;
+      info[info_key(k_uplink_bits)] = r.uplink_bits;
+      info[info_key(k_delivered_bits)] = r.delivered_bits;
+      info[info_key(k_energy_j)] = r.energy_j;
+      info[info_key(k_trajectory_violated)] = r.trajectory_violated;
+      info[info_key(k_coverage_violated)] = r.coverage_violated;
+      info[info_key(k_energy_violated)] = r.energy_violated;
+      info[info_key(k_aoi_violated)] = r.aoi_violated;
     }
     return info;
   }
@@ -380,18 +437,39 @@ class Pool {
 // key, filled in place by every call (docs/python.md, "VectorEnv").
 struct VectorInfo {
   explicit VectorInfo(py::ssize_t n)
-      : present(n), has_step(n), slot(n), episode_seed(n), played_action(n), invalid_action(n),
-        invalid_moves(n), ee_bit_per_j(n), normalised_ee(n), mean_aoi(n), uplink_bits(n),
-        delivered_bits(n), energy_j(n), trajectory_violated(n), coverage_violated(n),
-        energy_violated(n), aoi_violated(n),
-        row{present.mutable_data(),          has_step.mutable_data(),
-            slot.mutable_data(),             episode_seed.mutable_data(),
-            played_action.mutable_data(),    invalid_action.mutable_data(),
-            invalid_moves.mutable_data(),    ee_bit_per_j.mutable_data(),
-            normalised_ee.mutable_data(),    mean_aoi.mutable_data(),
-            uplink_bits.mutable_data(),      delivered_bits.mutable_data(),
-            energy_j.mutable_data(),         trajectory_violated.mutable_data(),
-            coverage_violated.mutable_data(), energy_violated.mutable_data(),
+      : present(n),
+        has_step(n),
+        slot(n),
+        episode_seed(n),
+        played_action(n),
+        invalid_action(n),
+        invalid_moves(n),
+        ee_bit_per_j(n),
+        normalised_ee(n),
+        mean_aoi(n),
+        uplink_bits(n),
+        delivered_bits(n),
+        energy_j(n),
+        trajectory_violated(n),
+        coverage_violated(n),
+        energy_violated(n),
+        aoi_violated(n),
+        row{present.mutable_data(),
+            has_step.mutable_data(),
+            slot.mutable_data(),
+            episode_seed.mutable_data(),
+            played_action.mutable_data(),
+            invalid_action.mutable_data(),
+            invalid_moves.mutable_data(),
+            ee_bit_per_j.mutable_data(),
+            normalised_ee.mutable_data(),
+            mean_aoi.mutable_data(),
+            uplink_bits.mutable_data(),
+            delivered_bits.mutable_data(),
+            energy_j.mutable_data(),
+            trajectory_violated.mutable_data(),
+            coverage_violated.mutable_data(),
+            energy_violated.mutable_data(),
             aoi_violated.mutable_data()} {}
   py::array_t<bool> present;   // the env reports this call (a partial reset reports some)
   py::array_t<bool> has_step;  // the slot keys below exist: a step was played (slot >= 1)
@@ -400,8 +478,7 @@ struct VectorInfo {
   py::array_t<std::int64_t> played_action;
   py::array_t<bool> invalid_action;
   py::array_t<std::int64_t> invalid_moves;
-  py::array_t<double> ee_bit_per_j, normalised_ee, mean_aoi, uplink_bits, delivered_bits,
-      energy_j;
+  py::array_t<double> ee_bit_per_j, normalised_ee, mean_aoi, uplink_bits, delivered_bits, energy_j;
   py::array_t<bool> trajectory_violated, coverage_violated, energy_violated, aoi_violated;
   // The arrays' data, taken once with the GIL held (the arrays never reallocate).
   struct Row {
@@ -536,9 +613,9 @@ class VectorEnv {
       if (slots_[i].needs_reset) continue;  // the action is ignored: this env resets
       const std::int64_t a = played_[i];
       if (a < 0 || a >= A) {
-        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
-                                    std::to_string(a) + ": outside the action space, allowed 0.." +
-                                    std::to_string(A - 1));
+        throw std::invalid_argument(
+            "step: actions[" + std::to_string(i) + "] = " + std::to_string(a) +
+            ": outside the action space, allowed 0.." + std::to_string(A - 1));
       }
       // UavState::is_legal from the move counts fill() kept: this pass reads one small array
       // instead of every env's state (which the stepping pass then reads again).
@@ -552,8 +629,8 @@ class VectorEnv {
         }
       }
       if (invalid > 0 && strict_) {
-        throw std::invalid_argument("step: actions[" + std::to_string(i) + "] = " +
-                                    std::to_string(a) +
+        throw std::invalid_argument("step: actions[" + std::to_string(i) +
+                                    "] = " + std::to_string(a) +
                                     " is not a valid joint action now (invalid_action = 'raise')");
       }
       played_[i] = legal;
@@ -565,11 +642,13 @@ class VectorEnv {
     bool* te = terminated_.mutable_data();
     bool* tr = truncated_.mutable_data();
     bool* present = info_.row.present;
+    std::atomic<bool> any_reset{false};
     {
       py::gil_scoped_release release;
       pool_.run(slots_.size(), [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
           Slot& s = slots_[i];
+          if (s.needs_reset) any_reset.store(true, std::memory_order_relaxed);
           tr[i] = false;
           present[i] = true;
           const bool stepped = !s.needs_reset;
@@ -587,7 +666,9 @@ class VectorEnv {
         }
       });
     }
-    return py::make_tuple(obs_, rewards_, terminated_, truncated_, masks_);
+    // all_stepped: every env played a step (none was autoreset), so info's slot keys are all
+    // present; the Python side then skips a scan of the flags.
+    return py::make_tuple(obs_, rewards_, terminated_, truncated_, masks_, !any_reset.load());
   }
 
   const Scenario& scenario() const { return scenario_; }
@@ -624,7 +705,8 @@ class VectorEnv {
     const env::UavState& s = *slot.state;
     VectorInfo::Row& row = info_.row;  // raw pointers: this runs without the GIL
     row.slot[i] = s.time_slot();
-    row.episode_seed[i] = slot.current_episode_seed();
+    // The seed changes only at a reset (and derive_seed is a hash: not once per step).
+    if (!stepped) row.episode_seed[i] = slot.current_episode_seed();
     const bool has_step = stepped && s.time_slot() > 0;
     row.has_step[i] = has_step;
     row.played_action[i] = has_step ? played.joint_action : 0;
@@ -647,7 +729,7 @@ class VectorEnv {
   MaskKind mask_;
   bool strict_;
   std::vector<Slot> slots_;
-  std::vector<int> legal_moves_;  // [i * num_uavs + u]: UavState::num_moves(u) of env i now
+  std::vector<int> legal_moves_;      // [i * num_uavs + u]: UavState::num_moves(u) of env i now
   std::vector<std::int64_t> played_;  // this step's actions, invalid moves made stay
   std::vector<int> invalid_;          // this step's count of invalid moves, per env
   Pool pool_;

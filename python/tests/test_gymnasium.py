@@ -271,3 +271,27 @@ def test_record_episode_statistics_returns_the_episode_reward():
     assert np.allclose(info["episode"]["r"], total)
     for i in range(2):
         assert vec.unwrapped.metrics(i)["cumulative_reward"] == pytest.approx(total[i])
+
+
+# -- A client written against Gymnasium's API only ---------------------------------------
+
+@pytest.mark.parametrize("mode", ["vector_entry_point", "sync"])
+def test_cleanrl_style_dqn_runs_on_gymnasiums_api_alone(mode):
+    """examples/cleanrl_dqn.py imports nothing of uavnav (gym.make_vec("uavnav:...") does) and
+    trains for a few thousand steps, then plays its test episodes."""
+    pytest.importorskip("torch")
+    import os
+    import pathlib
+    import subprocess
+    import sys
+
+    example = pathlib.Path(__file__).resolve().parents[2] / "examples" / "cleanrl_dqn.py"
+    source = example.read_text()
+    assert "import uavnav" not in source and "from uavnav" not in source
+    out = subprocess.run([sys.executable, str(example), "--steps", "3000", "--envs", "8",
+                          "--points", "6", "--test-episodes", "2", "--vectorization", mode],
+                         check=True, capture_output=True, text=True, env=dict(os.environ))
+    result = [line for line in out.stdout.splitlines() if line.startswith("RESULT")]
+    assert len(result) == 1 and "over 2 test episodes, 3000 training steps" in result[0]
+    assert np.isfinite(float(result[0].split()[3]))
+    assert int(result[0].split()[-3]) > 100  # it learned: gradient steps were taken

@@ -14,7 +14,7 @@ from pettingzoo.utils.conversions import parallel_to_aec  # noqa: E402
 
 SMALL = {"scenario.num_points": 8, "scenario.horizon_slots": 30}
 # PettingZoo's tests reset with options={"options": 1}: uavnav ignores unknown keys, warning.
-IGNORED_OPTION = "ignore:reset: options \\['options'\\] ignored:UserWarning"
+IGNORED_OPTION = "ignore:options \\['options'\\] ignored by reset:UserWarning"
 
 
 @pytest.mark.filterwarnings(IGNORED_OPTION)

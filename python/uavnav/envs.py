@@ -43,6 +43,8 @@ def config_args(config=None):
 def whole_number(name, value, low=0, high=_UINT64_LIMIT - 1):
     """`value` as an int in [low, high]; ValueError naming `name` for a bool, a float (even an
     integral one), a complex or an out-of-range number: nothing is truncated or wrapped."""
+    if type(value) is int and low <= value <= high:  # the common case, first
+        return value
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
@@ -74,7 +76,7 @@ def reset_options(options, known):
         raise ValueError(f"options = {options!r}: expected a dict or None")
     unknown = sorted(str(k) for k in options if k not in known)
     if unknown:
-        warnings.warn(f"reset: options {unknown} ignored (uavnav reads "
+        warnings.warn(f"options {unknown} ignored by reset (uavnav reads "
                       f"{sorted(known) or 'none'})", stacklevel=3)
     return {k: v for k, v in options.items() if k in known}
 
@@ -142,7 +144,9 @@ class UavRelayEnv(EnvBase):
     def step(self, action):
         action = whole_number("action", action, 0, self.action_space.n - 1)
         obs, reward, terminated, info = self._core.step(action, self._strict)
-        return obs, reward, terminated, False, self._info(info)
+        if self._safe_mask:
+            info["action_mask"] = info["safe_action_mask"]
+        return obs, reward, terminated, False, info
 
     def _info(self, info):
         if self._safe_mask:

@@ -11,6 +11,7 @@ _STEP_KEYS = ("played_action", "invalid_action", "invalid_moves", "ee_bit_per_j"
               "normalised_ee", "mean_aoi", "uplink_bits", "delivered_bits", "energy_j",
               "trajectory_violated", "coverage_violated", "energy_violated", "aoi_violated")
 _INT64_MAX = 2**63 - 1
+_INT64 = np.dtype(np.int64)
 
 
 class VectorEnv(VectorEnvBase):
@@ -77,8 +78,12 @@ class VectorEnv(VectorEnvBase):
         return (obs.copy(), info) if self.copy else (obs, info)
 
     def step(self, actions):
-        obs, rewards, terminated, truncated, masks = self._core.step(self._actions(actions))
-        info = self._info(masks, stepped=True)
+        if type(actions) is not np.ndarray or actions.dtype is not _INT64:
+            actions = self._actions(actions)  # checked and converted; the core copies it
+        obs, rewards, terminated, truncated, masks, all_stepped = self._core.step(actions)
+        if all_stepped and not self.copy and self._templates is not None:  # the common case
+            return obs, rewards, terminated, truncated, dict(self._templates[1])
+        info = self._info(masks, stepped=True, all_stepped=all_stepped)
         if self.copy:
             obs, rewards = obs.copy(), rewards.copy()
             terminated, truncated = terminated.copy(), truncated.copy()
@@ -146,7 +151,7 @@ class VectorEnv(VectorEnvBase):
 
     def _actions(self, actions):
         a = np.asarray(actions)
-        if a.dtype == np.int64:  # the common case; the core copies it and checks each value
+        if a.dtype == _INT64:
             return a
         if a.dtype.kind not in "iu":
             raise ValueError(f"actions: dtype {a.dtype}: integer joint actions expected "
@@ -156,7 +161,7 @@ class VectorEnv(VectorEnvBase):
                              f"0..{self.single_action_space.n - 1}")
         return a.astype(np.int64)
 
-    def _info(self, masks, stepped):
+    def _info(self, masks, stepped, all_stepped=False):
         """Gymnasium's vector info (each key with its `_key` flags), as SyncVectorEnv over
         UavRelayEnv builds it: the slot keys only for envs that played a step. The arrays are
         the core's, refilled in place; the dict is new at every call (wrappers add keys)."""
@@ -170,7 +175,7 @@ class VectorEnv(VectorEnvBase):
                 full[key], full["_" + key] = self._info_arrays[key], has_step
             self._templates = (base, full, has_step)
         base, full, has_step = self._templates
-        info = dict(full) if stepped and has_step.any() else dict(base)
+        info = dict(full) if stepped and (all_stepped or has_step.any()) else dict(base)
         if self.copy:
             info = {k: v.copy() for k, v in info.items()}
         return info

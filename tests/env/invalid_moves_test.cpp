@@ -39,7 +39,8 @@ TEST(InvalidMoves, EachInvalidMoveBecomesStayAndValidMovesAreKept) {
       any_invalid = any_invalid || invalid > 0;
     }
     states_with_invalid += any_invalid ? 1 : 0;
-    state->apply_action(with_invalid_moves_as_stay(*state, (slot * 37) % game.num_distinct_actions()).joint_action);
+    state->apply_action(
+        with_invalid_moves_as_stay(*state, (slot * 37) % game.num_distinct_actions()).joint_action);
   }
   EXPECT_GT(states_with_invalid, 0);  // the default graph has points of degree < max_degree
 }
