@@ -21,6 +21,7 @@ struct TrainArgs {
   std::uint64_t seed = 1;
   std::string out;
   bool resume = false;
+  bool overwrite = false;
   int checkpoint_every = 0;
   int threads = 0;
   bool quiet = false;
@@ -35,10 +36,12 @@ void run_train(const TrainArgs& args) {
   o.seed = args.seed;
   o.out_dir = args.out;
   o.resume = args.resume;
+  o.overwrite = args.overwrite;
   o.checkpoint_every = args.checkpoint_every;
   o.threads = args.threads;
   o.log = args.quiet ? nullptr : &std::cerr;
   o.progress_bar = isatty(fileno(stderr)) != 0;
+  experiments::refuse_unread_agent_keys(o.config, o.algo);
   const experiments::TrainResult r = experiments::train(o);
   std::cout << "trained " << args.algo << " for " << r.episodes_done << " episodes in " << r.wall_s
             << " s: " << args.out << "/" << experiments::kModelFile << "\n";
@@ -75,6 +78,11 @@ void register_agent_commands(CLI::App& app) {
   add_seed_option(train, t->seed, "run seed: graph, network init, training episodes");
   train->add_option("--out", t->out, "output directory (model, config, training.csv)")->required();
   train->add_flag("--resume", t->resume, "continue from DIR/checkpoint.uavnav if present");
+  train
+      ->add_flag("--overwrite", t->overwrite,
+                 "replace the run already in DIR (its model or checkpoint); without it such a "
+                 "DIR is refused")
+      ->excludes("--resume");
   train
       ->add_option("--checkpoint-every", t->checkpoint_every,
                    "episodes between checkpoints; 0 = auto: 25, or episodes / 4 when more")

@@ -17,6 +17,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "uavnav/core/config.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/random.hpp"
+#include "uavnav/core/stats.hpp"
 #include "uavnav/env/invalid_moves.hpp"
 #include "uavnav/env/metrics.hpp"
 #include "uavnav/env/uav_env.hpp"
@@ -395,14 +397,25 @@ class Pool {
  public:
   explicit Pool(int threads) : threads_(std::max(1, threads)), start_(threads_), done_(threads_) {
     for (int w = 1; w < threads_; ++w) {
-      workers_.emplace_back([this, w] {
-        for (;;) {
-          start_.arrive_and_wait();
-          if (quit_) return;
-          run_chunk(w);
-          done_.arrive_and_wait();
+      try {
+        workers_.emplace_back([this, w] {
+          for (;;) {
+            start_.arrive_and_wait();
+            if (quit_) return;
+            run_chunk(w);
+            done_.arrive_and_wait();
+          }
+        });
+      } catch (const std::system_error&) {
+        // Go on with the threads that started (the results do not depend on the count): the
+        // barriers stop waiting for the others, so nothing waits for a thread that never ran.
+        for (int missing = w; missing < threads_; ++missing) {
+          start_.arrive_and_drop();
+          done_.arrive_and_drop();
         }
-      });
+        threads_ = w;
+        break;
+      }
     }
   }
   ~Pool() {
@@ -431,6 +444,25 @@ class Pool {
   std::size_t n_ = 0;
   const std::function<void(std::size_t, std::size_t)>* task_ = nullptr;
   bool quit_ = false;
+};
+
+// Refuses a second thread into a VectorEnv call while one runs (the call releases the GIL):
+// concurrent use is a clear error, never a data race.
+class ExclusiveCall {
+ public:
+  ExclusiveCall(std::atomic<bool>& busy, const char* what) : busy_(busy) {
+    if (busy_.exchange(true)) {
+      throw std::runtime_error(std::string(what) +
+                               ": this VectorEnv is in use by another thread; use one VectorEnv "
+                               "per thread, or a lock around its calls");
+    }
+  }
+  ~ExclusiveCall() { busy_ = false; }
+  ExclusiveCall(const ExclusiveCall&) = delete;
+  ExclusiveCall& operator=(const ExclusiveCall&) = delete;
+
+ private:
+  std::atomic<bool>& busy_;
 };
 
 // The per-env quantities of a vector step, in Gymnasium's vector info format: one array per
@@ -557,6 +589,7 @@ class VectorEnv {
   // every env) or N (env i's own base seed); reset_mask: only the envs marked (others keep
   // their episode and are not reported in info).
   py::tuple reset(const std::vector<std::uint64_t>& seeds, std::optional<py::array_t<bool>> mask) {
+    const ExclusiveCall exclusive(busy_, "reset");
     if (seeds.size() > 1 && seeds.size() != slots_.size()) {
       throw std::invalid_argument("reset: seed has " + std::to_string(seeds.size()) +
                                   " entries; one per env (" + std::to_string(slots_.size()) +
@@ -598,6 +631,7 @@ class VectorEnv {
   // action space raises ValueError naming its index before any env steps; an invalid move of
   // a UAV becomes stay (strict: raises).
   py::tuple step(py::array_t<std::int64_t, py::array::c_style> actions) {
+    const ExclusiveCall exclusive(busy_, "step");
     if (!reset_done_) throw std::logic_error("call reset() before step()");
     if (actions.ndim() != 1 || static_cast<std::size_t>(actions.shape(0)) != slots_.size()) {
       throw std::invalid_argument("step: actions must have shape (" +
@@ -672,8 +706,15 @@ class VectorEnv {
   }
 
   const Scenario& scenario() const { return scenario_; }
-  py::dict metrics(std::size_t i) const { return metrics_dict(slot(i).state->metrics()); }
-  std::uint64_t episode_seed_of(std::size_t i) const { return slot(i).current_episode_seed(); }
+  py::dict metrics(std::size_t i) {
+    const ExclusiveCall exclusive(busy_, "metrics");
+    return metrics_dict(slot(i).state->metrics());
+  }
+  std::uint64_t episode_seed_of(std::size_t i) {
+    const ExclusiveCall exclusive(busy_, "episode_seed");
+    return slot(i).current_episode_seed();
+  }
+  int num_threads() const { return pool_.threads(); }
   // The info arrays (the same objects every call; refilled in place).
   py::dict info_arrays() const { return info_.arrays(); }
   const py::array_t<bool>& info_present() const { return info_.present; }
@@ -735,6 +776,7 @@ class VectorEnv {
   Pool pool_;
   VectorInfo info_;
   bool reset_done_ = false;
+  std::atomic<bool> busy_{false};  // a call is running (ExclusiveCall)
   py::array_t<float> obs_;
   py::array_t<Mask> masks_;
   py::array_t<double> rewards_;
@@ -879,6 +921,7 @@ PYBIND11_MODULE(_uavnav, m) {
       .def("metrics", &VectorEnv::metrics, py::arg("index"))
       .def("episode_seed", &VectorEnv::episode_seed_of, py::arg("index"))
       .def_property_readonly("num_envs", &VectorEnv::size)
+      .def_property_readonly("num_threads", &VectorEnv::num_threads)
       .def_property_readonly("num_actions",
                              [](const VectorEnv& v) { return v.scenario().num_actions(); })
       .def_property_readonly("obs_size", [](const VectorEnv& v) { return v.scenario().obs_size(); })
@@ -897,6 +940,10 @@ PYBIND11_MODULE(_uavnav, m) {
         py::arg("config_path"), py::arg("overrides"), py::arg("gap"), py::arg("threads") = 1);
   m.def("cpp_steps_per_second", &cpp_steps_per_second, py::arg("config_path"), py::arg("overrides"),
         py::arg("seed"), py::arg("steps"));
+  m.def("mean_ci95", [](const std::vector<double>& values) {
+    const u::MeanCi s = u::mean_ci95(values);
+    return py::make_tuple(s.mean, s.ci95_half_width, s.n);
+  });
   m.def("metric_names", [] {
     std::vector<std::string> out;
     for (const auto& info : u::env::metric_infos()) out.emplace_back(info.name);

@@ -1,14 +1,6 @@
 """The baselines, the planner, the oracle and trained models as callables; simulate()."""
-import math
-
 from . import _uavnav
-from .envs import UavRelayEnv, config_args
-
-# Two-sided 95% Student t quantiles, dof 1..30 (then the normal one), as uavnav's stats.
-_T95 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179,
-        2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-        2.060, 2.056, 2.052, 2.048, 2.045, 2.042]
-
+from .envs import UavRelayEnv, config_args, whole_number
 
 class Policy:
     """A policy of uavnav: policy(env) returns its joint action for the current state of a
@@ -47,13 +39,9 @@ def make_policy(spec, env, search_candidates=0):
 
 
 def _summary(values):
-    n = len(values)
-    mean = sum(values) / n
-    if n < 2:
-        return {"mean": mean, "ci95": 0.0, "n": n}
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    t = _T95[n - 2] if n - 1 <= 30 else 1.959964
-    return {"mean": mean, "ci95": t * sd / math.sqrt(n), "n": n}
+    """Mean and 95% CI as the core computes them (one function for the project)."""
+    mean, ci95, n = _uavnav.mean_ci95([float(v) for v in values])
+    return {"mean": mean, "ci95": ci95, "n": n}
 
 
 def simulate(policy, episodes=100, seed=1, config=None, gap=None, threads=1):
@@ -64,22 +52,26 @@ def simulate(policy, episodes=100, seed=1, config=None, gap=None, threads=1):
     a callable f(env) -> action over a UavRelayEnv (metrics mean and 95% CI computed here
     from the same episodes)."""
     path, overrides = config_args(config)
+    episodes = whole_number("episodes", episodes, 1, 2**31 - 1)
+    seed = whole_number("seed", seed)
+    threads = whole_number("threads", threads, 0, 4096)  # as the CLI's --threads
     if isinstance(policy, str):
         refs = [] if gap in (None, "none") else [g for g in str(gap).split(",")]
-        return _uavnav.simulate(policy, int(episodes), int(seed), path, overrides, refs,
-                                int(threads))
+        return _uavnav.simulate(policy, episodes, seed, path, overrides, refs, threads)
+    if not callable(policy):
+        raise ValueError(f"policy = {policy!r}: a spec string or a callable f(env) -> action")
     if gap not in (None, "none"):
         raise ValueError("gap: only for policies given by name (run in C++)")
     if threads != 1:
         raise ValueError("threads: only for policies given by name (run in C++)")
     env = UavRelayEnv(config=config, seed=seed)
     per_metric = {name: [] for name in _uavnav.metric_names()}
-    for k in range(int(episodes)):
+    for k in range(episodes):
         env.reset(seed=seed) if k == 0 else env.reset()
         terminated = False
         while not terminated:
             _, _, terminated, _, _ = env.step(policy(env))
         for name, value in env.metrics().items():
             per_metric[name].append(value)
-    return {"command": "simulate", "seed": int(seed), "episodes": int(episodes),
+    return {"command": "simulate", "seed": seed, "episodes": episodes,
             "metrics": {name: _summary(v) for name, v in per_metric.items()}}

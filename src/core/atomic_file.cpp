@@ -61,17 +61,20 @@ void write_file_atomic(const std::string& path, std::string_view content) {
     // Data on disk before the rename makes it visible: a crash leaves the old file or the
     // whole new one.
     const bool synced = flushed && ::fsync(::fileno(file)) == 0;
+    const int err = errno;
     const bool closed = std::fclose(file) == 0;
     if (written != content.size() || !flushed || !synced || !closed) {
       fs::remove(temp, ec);
-      throw InputError("cannot write '" + path + "' (disk full?)");
+      // The path was writable: the disk refused the bytes, which is no input error.
+      throw RunError("cannot write '" + path + "': " + std::strerror(err ? err : EIO) +
+                     " (disk full?); nothing was replaced");
     }
   }
   fs::rename(temp, target, ec);
   if (ec) {
     std::error_code ignored;
     fs::remove(temp, ignored);
-    throw InputError("cannot rename '" + temp.string() + "' to '" + path + "': " + ec.message());
+    throw RunError("cannot rename '" + temp.string() + "' to '" + path + "': " + ec.message());
   }
   // The rename itself is durable once the directory is synced (best effort: some file
   // systems refuse fsync on directories).

@@ -30,7 +30,8 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.algo = model.meta.algo;
   out.train_seed = model.meta.seed;
   out.train_episodes = model.meta.episodes;
-  for (const auto& reference : gap_references) (void)make_policy(reference, game);  // fail early
+  for (const auto& reference : gap_references)  // fail early
+    (void)make_builtin_policy(reference, game);
   const rl::QHead head = model_head(model.meta, game, path);
   const env::AgentView view = model_view(model.meta, path);
   const PolicyFactory make = [&]() -> std::unique_ptr<env::Policy> {

@@ -16,6 +16,7 @@
 #include "uavnav/core/atomic_file.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/hash.hpp"
+#include "uavnav/core/parallel.hpp"
 #include "uavnav/env/metrics.hpp"
 
 #ifdef UAVNAV_HAVE_MPI
@@ -235,9 +236,13 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
           job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok);
     }
   };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  const int threads =
+      1 + static_cast<int>(start_threads(
+              pool,
+              static_cast<std::size_t>(
+                  std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size()))) - 1),
+              [&](std::size_t) { return std::thread(worker); }));
   worker();
   for (auto& th : pool) th.join();
 
@@ -269,7 +274,7 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
     std::string message = std::to_string(failed_total) +
                           " job(s) failed; finished jobs are kept, rerun to retry the rest";
     for (const auto& f : failures) message += "\n  " + f;
-    throw InputError(message);
+    throw RunError(message);  // every job was checked before the first ran: not the input
   }
   if (mpi.active && mpi.rank != 0) return {};
   return results;

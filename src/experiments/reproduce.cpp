@@ -18,10 +18,13 @@
 #include "uavnav/core/config_schema.hpp"
 #include "uavnav/core/error.hpp"
 #include "uavnav/core/process.hpp"
+#include "uavnav/env/oracle.hpp"
 #include "uavnav/experiments/aggregate.hpp"
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/plotting.hpp"
 #include "uavnav/experiments/report.hpp"
+#include "uavnav/rl/config_rules.hpp"
+#include "uavnav/rl/dqn.hpp"
 
 namespace uavnav::experiments {
 
@@ -86,17 +89,30 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   if (!options.base_config.empty()) uavnav_config_schema().merge_file(base, options.base_config);
   // Refuse a plan too large to hold before building it (each job is a full config).
   constexpr std::size_t kMaxJobs = 100000;
-  std::size_t planned = 0;
+  std::size_t planned = 0, largest = 0;
+  std::string largest_why;
   for (const auto& s : specs) {
     const Budget& budget = options.quick ? s.quick : s.budget;
     const std::size_t seeds = options.seeds > 0 ? static_cast<std::size_t>(options.seeds)
                                                 : static_cast<std::size_t>(budget.seeds);
-    planned += s.values.size() * s.algorithms.size() * seeds;
+    const std::size_t jobs = s.values.size() * s.algorithms.size() * seeds;
+    planned += jobs;
+    if (jobs >= largest) {
+      largest = jobs;
+      // Name what made it large: the option given, or the experiment's own budget.
+      largest_why = s.name + ": " + std::to_string(s.values.size()) + " values x " +
+                    std::to_string(s.algorithms.size()) + " algorithms x " + std::to_string(seeds) +
+                    " seeds (" +
+                    (options.seeds > 0 ? "--seeds " + std::to_string(options.seeds)
+                                       : std::string(options.quick ? "[quick]" : "[budget]") +
+                                             " seeds = " + std::to_string(budget.seeds)) +
+                    ")";
+    }
   }
   if (planned > kMaxJobs) {
-    throw ConfigError("--seeds " + std::to_string(options.seeds) + ": the run would plan " +
-                      std::to_string(planned) + " jobs, more than the " + std::to_string(kMaxJobs) +
-                      " allowed; use fewer seeds or experiments");
+    throw ConfigError("the run would plan " + std::to_string(planned) + " jobs, more than the " +
+                      std::to_string(kMaxJobs) + " allowed; the largest part is " + largest_why +
+                      "; use fewer seeds, values or experiments");
   }
   if (options.quick) {
     for (const auto& s : specs) {
@@ -123,6 +139,21 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
         experiment_jobs(s, options.quick, options.seed, options.seeds, options.overrides, base));
   }
   const auto jobs = unique_jobs(per_experiment);
+  // Every job's feasibility before the first runs (promise 11): a job that would be refused
+  // when it starts (the oracle beyond its exact range, demonstrations that do not fit the
+  // replay memory) fails the whole run now.
+  for (const auto& job : jobs) {
+    try {
+      if (job.algorithm == "oracle") env::check_oracle_instance(job.config);
+      if (is_learning_algorithm(job.algorithm)) {
+        const rl::Algo algo = rl::parse_algo(trained_algorithm(job.algorithm));
+        rl::check_demonstrations_fit(rl::agent_section(algo), rl::agent_config(job.config, algo),
+                                     job.config.scenario.horizon_slots);
+      }
+    } catch (const ConfigError& e) {
+      throw ConfigError("job " + job.description + ": " + e.what() + "; nothing was run");
+    }
+  }
 
   RunnerOptions runner;
   runner.threads =

@@ -108,7 +108,7 @@ nlohmann::json run_reproduction_job(const JobSpec& job) {
     result["train_episodes"] = job.train_episodes;
     result["training_curve"] = std::move(curve);
   } else {
-    policy = make_policy(job.algorithm, game);
+    policy = make_builtin_policy(job.algorithm, game);
   }
   const auto episodes = run_episodes(game, *policy, job.test_episodes, job.seed);
   result["metrics"] = summary_json(episodes);

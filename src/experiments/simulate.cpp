@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -88,22 +89,47 @@ std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& epi
   return out;
 }
 
-std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game) {
-  // A trained model: a directory written by `uavnav train`, or its model.uavnav.
-  if (is_model_spec(spec)) return load_model_policy(spec, game);
-  if (spec == "planner") return env::make_planner(game);
-  if (spec == "oracle") {
+namespace {
+
+bool is_builtin_policy(const std::string& name) {
+  const auto& names = env::baseline_policy_names();
+  return name == "planner" || name == "oracle" ||
+         std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::string builtin_policy_list() {
+  std::string allowed;
+  for (const auto& name : env::baseline_policy_names()) allowed += name + ", ";
+  return allowed + "planner, oracle";
+}
+
+}  // namespace
+
+std::unique_ptr<env::Policy> make_builtin_policy(const std::string& name,
+                                                 const env::UavGame& game) {
+  if (name == "planner") return env::make_planner(game);
+  if (name == "oracle") {
     env::check_oracle_instance(game.config());
     return std::make_unique<env::OraclePolicy>();
   }
-  const auto& names = env::baseline_policy_names();
-  if (std::find(names.begin(), names.end(), spec) == names.end()) {
-    std::string allowed;
-    for (const auto& name : names) allowed += name + ", ";
-    throw ConfigError("policy '" + spec + "' is unknown; allowed: " + allowed +
-                      "planner, oracle, or a model directory written by `uavnav train`");
+  if (!is_builtin_policy(name))
+    throw ConfigError("policy '" + name + "' is not built in; allowed: " + builtin_policy_list());
+  return env::make_baseline_policy(name, game);
+}
+
+std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game) {
+  if (is_builtin_policy(spec)) {
+    if (is_model_spec(spec)) {
+      throw ConfigError("policy '" + spec + "' is both a built-in policy and a path here (" +
+                        std::filesystem::absolute(spec).string() + "); write './" + spec +
+                        "' for the model, or run from another directory for the built-in");
+    }
+    return make_builtin_policy(spec, game);
   }
-  return env::make_baseline_policy(spec, game);
+  // A trained model: a directory written by `uavnav train`, or its model.uavnav.
+  if (is_model_spec(spec)) return load_model_policy(spec, game);
+  throw ConfigError("policy '" + spec + "' is unknown; allowed: " + builtin_policy_list() +
+                    ", or a model directory written by `uavnav train`");
 }
 
 std::vector<std::string> parse_gap_references(const std::string& list) {
@@ -136,7 +162,7 @@ std::vector<ReferenceGap> reference_gaps(const env::UavGame& game,
   }
   for (const std::string& reference : references) {
     const auto episodes = run_episodes(
-        game, [&] { return make_policy(reference, game); }, static_cast<int>(n), seed,
+        game, [&] { return make_builtin_policy(reference, game); }, static_cast<int>(n), seed,
         Stream::kTestEpisode, threads);
     for (std::size_t k = 0; k < n; ++k) {
       ref_reward[k] = episodes[k].cumulative_reward;
@@ -166,7 +192,7 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
   if (episodes < 1) throw ConfigError("--episodes must be >= 1, got " + std::to_string(episodes));
   const env::UavGame game(config, seed);
   (void)make_policy(policy_spec, game);  // fail early, before any thread
-  for (const auto& reference : gap_references) (void)make_policy(reference, game);
+  for (const auto& reference : gap_references) (void)make_builtin_policy(reference, game);
   SimulateReport report;
   report.policy = policy_spec;
   report.seed = seed;

@@ -16,6 +16,7 @@
 #include "uavnav/experiments/agent_env.hpp"
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/demonstrations.hpp"
+#include "uavnav/rl/config_rules.hpp"
 #include "uavnav/rl/dqn.hpp"
 #include "uavnav/rl/trainer.hpp"
 
@@ -132,6 +133,45 @@ const env::UavState& AgentTraining::state() const {
   return env::UavState::of(trainer_.state(), "AgentTraining");
 }
 
+namespace {
+
+// A fresh run into `dir`: a run already there (a finished model, or a checkpoint to resume)
+// is refused unless `overwrite`; with it, the old run's files are removed before the new run
+// writes any, the model first, so an interruption leaves the old run's files without its
+// model, or nothing: never two runs' files side by side.
+void clear_previous_run(const fs::path& dir, bool overwrite) {
+  const bool has_model = fs::exists(dir / kModelFile);
+  const bool has_checkpoint = fs::exists(dir / kCheckpointFile);
+  if ((has_model || has_checkpoint) && !overwrite) {
+    throw ConfigError("--out '" + dir.string() + "' holds " +
+                      (has_model ? "a finished model (" + std::string(kModelFile) + ")"
+                                 : "an unfinished run (" + std::string(kCheckpointFile) + ")") +
+                      "; pass --resume to continue that run, --overwrite to replace it, or "
+                      "choose another directory");
+  }
+  for (const char* name : {kModelFile, kTimingJson, kCheckpointFile, kTrainingCsv, kConfigFile}) {
+    std::error_code ec;
+    fs::remove(dir / name, ec);
+    if (ec) throw RunError("cannot remove '" + (dir / name).string() + "': " + ec.message());
+  }
+}
+
+}  // namespace
+
+void refuse_unread_agent_keys(const Config& config, const std::string& algo_name) {
+  const rl::Algo algo = rl::parse_algo(algo_name);
+  const std::string read = rl::agent_section(algo);
+  const std::string unread = algo == rl::Algo::kUavnav ? "agent" : "agent_uavnav";
+  const nlohmann::json mine = config_to_json(config)[unread];
+  const nlohmann::json defaults = config_to_json(Config{})[unread];
+  for (const auto& [key, value] : mine.items()) {
+    if (defaults.contains(key) && defaults[key] == value) continue;
+    throw ConfigError(unread + "." + key + " = " + value.dump() + ": --algo " + algo_name +
+                      " reads [" + read + "], not [" + unread + "]; set " + read + "." + key +
+                      " instead, or leave " + unread + ".* at its defaults");
+  }
+}
+
 TrainResult train(const TrainOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const rl::Algo algo = rl::parse_algo(o.algo);
@@ -149,10 +189,13 @@ TrainResult train(const TrainOptions& o) {
   agent_section.train_episodes = episodes;
   validate_config(config);
   rl::validate_agent_config(agent_section, algo);
+  rl::check_demonstrations_fit(rl::agent_section(algo), agent_section,
+                               config.scenario.horizon_slots);
 
   const fs::path dir(o.out_dir);
   const DirectoryLock lock(o.out_dir);  // one writer per model directory
   remove_stale_temp_files(o.out_dir);
+  if (!o.resume || !fs::exists(dir / kCheckpointFile)) clear_previous_run(dir, o.overwrite);
   const env::UavGame game(config, o.seed);
   if (o.threads < 0) throw ConfigError("--threads must be >= 0 (0: all cores)");
   AgentTraining training(game, o.algo, episodes, o.seed, o.threads);

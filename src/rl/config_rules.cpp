@@ -94,7 +94,7 @@ namespace {
         "planner's action there (DAgger); the margin loss applies to them (0 = none)"             \
   }
 
-void check_agent(const std::string& section, const AgentConfig& a, const Config& c) {
+void check_agent(const std::string& section, const AgentConfig& a) {
   if (a.batch_size > a.replay_capacity) {
     config_inconsistent(section + ".batch_size = " + std::to_string(a.batch_size) + ", " + section +
                             ".replay_capacity = " + std::to_string(a.replay_capacity),
@@ -105,33 +105,35 @@ void check_agent(const std::string& section, const AgentConfig& a, const Config&
                             section + ".epsilon_start = " + config_number_text(a.epsilon_start),
                         "exploration decays: need epsilon_end <= epsilon_start");
   }
-  // The demonstrations stay in M for the whole run, so they must leave room for the rest.
-  const std::int64_t demo_transitions =
-      static_cast<std::int64_t>(a.demo_episodes) * c.scenario.horizon_slots;
-  if (a.demo_episodes > 0 && demo_transitions >= a.replay_capacity) {
-    config_inconsistent(
-        section + ".demo_episodes = " + std::to_string(a.demo_episodes) +
-            ", scenario.horizon_slots = " + std::to_string(c.scenario.horizon_slots) + ", " +
-            section + ".replay_capacity = " + std::to_string(a.replay_capacity),
-        "the demonstrations (demo_episodes * horizon_slots = " + std::to_string(demo_transitions) +
-            " transitions) must leave room in the replay memory");
-  }
 }
 
 }  // namespace
+
+void check_demonstrations_fit(const std::string& section, const AgentConfig& a, int horizon_slots) {
+  // The demonstrations stay in M for the whole run, so they must leave room for the rest.
+  const std::int64_t demo_transitions = static_cast<std::int64_t>(a.demo_episodes) * horizon_slots;
+  if (a.demo_episodes > 0 && demo_transitions >= a.replay_capacity) {
+    config_inconsistent(section + ".demo_episodes = " + std::to_string(a.demo_episodes) +
+                            ", scenario.horizon_slots = " + std::to_string(horizon_slots) + ", " +
+                            section + ".replay_capacity = " + std::to_string(a.replay_capacity),
+                        "training: the demonstrations (demo_episodes * horizon_slots = " +
+                            std::to_string(demo_transitions) +
+                            " transitions) must leave room in the replay memory");
+  }
+}
 
 ConfigSection agent_config_section() {
   return {"agent",
           "DQN network and training of the paper's agents, dqn-replay and dqn (Sec. VI)",
           {UAVNAV_AGENT_ENTRIES(agent)},
-          [](const Config& c) { check_agent("agent", c.agent, c); }};
+          [](const Config& c) { check_agent("agent", c.agent); }};
 }
 
 ConfigSection uavnav_agent_config_section() {
   return {"agent_uavnav",
           "the uavnav agent: DQN with the components chosen on tuning seeds",
           {UAVNAV_AGENT_ENTRIES(agent_uavnav)},
-          [](const Config& c) { check_agent("agent_uavnav", c.agent_uavnav, c); }};
+          [](const Config& c) { check_agent("agent_uavnav", c.agent_uavnav); }};
 }
 
 #undef UAVNAV_AGENT_ENTRIES

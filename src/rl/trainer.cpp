@@ -91,12 +91,13 @@ EpisodeStats Trainer::run_episode(int episode) {
   stats.mean_loss = stats.updates > 0 ? loss_sum / stats.updates : 0.0;
   if (!std::isfinite(stats.mean_loss) || !agent_.online().params().allFinite()) {
     const AgentConfig& c = agent_.config();
+    const std::string k = agent_section(agent_.algo()) + ".";  // the section this agent reads
     throw TrainingDiverged("training diverged in episode " + std::to_string(episode + 1) +
-                           " (non-finite loss or weights; agent.optimizer = " + c.optimizer +
-                           ", agent.loss = " + c.loss +
-                           ", agent.learning_rate = " + std::to_string(c.learning_rate) +
-                           "): no model is written; lower agent.learning_rate or use " +
-                           "agent.loss = huber with agent.optimizer = adam");
+                           " (non-finite loss or weights; " + k + "optimizer = " + c.optimizer +
+                           ", " + k + "loss = " + c.loss + ", " + k +
+                           "learning_rate = " + std::to_string(c.learning_rate) +
+                           "): no model is written; lower " + k + "learning_rate or use " + k +
+                           "loss = huber with " + k + "optimizer = adam");
   }
   return stats;
 }

@@ -20,4 +20,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A failure that is not the user's input: a write that the disk refused (full, I/O error),
+// failed jobs of a sweep. Exit status 1 (docs/reliability.md).
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace uavnav

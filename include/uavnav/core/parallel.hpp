@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cstddef>
 #include <functional>
+#include <thread>
+#include <vector>
 
 namespace uavnav {
 
@@ -23,6 +25,13 @@ class IndexQueue {
   std::size_t n_;
   std::atomic<std::size_t> next_{0};
 };
+
+// Appends up to `count` threads make(0), make(1), ... to `pool`, stopping at the first that
+// the system refuses to start (memory, thread limits), with a line on stderr. Returns how many
+// started. For pools whose work is claimed from a queue, where fewer threads give the same
+// results.
+std::size_t start_threads(std::vector<std::thread>& pool, std::size_t count,
+                          const std::function<std::thread(std::size_t)>& make);
 
 // `threads` resolved: 0 = all cores (at least 1); negative values are the caller's to refuse.
 int resolve_threads(int threads);

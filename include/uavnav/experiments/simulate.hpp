@@ -43,10 +43,15 @@ struct MetricSummary {
 };
 std::vector<MetricSummary> summarise(const std::vector<env::EpisodeMetrics>& episodes);
 
-// The one place that maps a policy spec (`--policy`) to a policy for `game`: a name from
-// env::baseline_policy_names() (a trained model directory is to be added here). Throws
-// ConfigError naming what is allowed.
+// The one place that maps a policy spec (`--policy`) to a policy for `game`: a built-in name
+// (env::baseline_policy_names(), planner, oracle) or a model directory or file written by
+// `uavnav train`. A name that is both a built-in and an existing path is refused (write
+// ./NAME for the model): the two never share one namespace silently. Throws ConfigError
+// naming what is allowed.
 std::unique_ptr<env::Policy> make_policy(const std::string& spec, const env::UavGame& game);
+// A built-in policy by name, whatever exists on disk (the --gap references, experiment files'
+// algorithms). ConfigError for another name.
+std::unique_ptr<env::Policy> make_builtin_policy(const std::string& name, const env::UavGame& game);
 
 // A policy's paired gap to a reference policy (planner or oracle, docs/planner.md) on the
 // same test episodes (`--gap`): per episode, the policy's value minus the reference's.

@@ -70,7 +70,10 @@ struct TrainOptions {
   int episodes = 0;                 // 0: the algo's section's train_episodes
   std::uint64_t seed = 1;           // scenario graph, network init and all training streams
   std::string out_dir;
-  bool resume = false;          // continue from out_dir/checkpoint.uavnav when present
+  bool resume = false;  // continue from out_dir/checkpoint.uavnav when present
+  // Replace a run already in out_dir (a finished model or a checkpoint); without it, and
+  // without resume, such a directory is refused: two runs' files never sit side by side.
+  bool overwrite = false;
   int checkpoint_every = 0;     // episodes between checkpoints (and at the end); 0: auto
   int stop_after = -1;          // stop after this many episodes in this call (tests)
   int threads = 0;              // for the demonstrations (AgentTraining); 0: all cores
@@ -89,6 +92,13 @@ struct TrainResult {
 // Algorithm 1, step 2. Writes out_dir/{config.toml, training.csv, checkpoint.uavnav,
 // model.uavnav, timing.json}. Throws ConfigError / InputError.
 TrainResult train(const TrainOptions& options);
+
+// The command's check before train(): a key of the agent section that `algo` does not read
+// ([agent] for uavnav, [agent_uavnav] for dqn-replay and dqn), set away from its default,
+// would be ignored in silence, so it is refused with a ConfigError naming the section that is
+// read (docs/reliability.md, promise 12). A full config file carries both sections at their
+// defaults, which passes.
+void refuse_unread_agent_keys(const Config& config, const std::string& algo);
 
 // The observation and action layout of `game` as stored in a model (plus a fingerprint of the
 // trajectory graph), and the check that a model fits a game (InputError naming both).

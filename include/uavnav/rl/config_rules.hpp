@@ -10,4 +10,11 @@ ConfigSection agent_config_section();
 // [agent_uavnav]: the uavnav agent, the same keys and check.
 ConfigSection uavnav_agent_config_section();
 
+// A training rule, not a config rule (simulate and the Python env never train): the
+// demonstrations, kept in the replay memory for the whole run, must leave room for the rest.
+// `train` and every learning job of a sweep check it before they start; ConfigError naming
+// the three keys.
+void check_demonstrations_fit(const std::string& section, const AgentConfig& agent,
+                              int horizon_slots);
+
 }  // namespace uavnav::rl
