@@ -112,6 +112,7 @@ void register_agent_commands(CLI::App& app) {
                    "test-time search: the rollout planner ([planner]) tries this many joint "
                    "actions per decision, the model's choice first, and the model finishes "
                    "every line; 0 = the model alone")
+      ->check(decimal_digits("--search-candidates"))
       ->capture_default_str();
   evaluate->callback([e] {
     const experiments::EvaluateReport r = experiments::evaluate(

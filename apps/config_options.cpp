@@ -45,6 +45,18 @@ CLI::Option* add_threads_option(CLI::App* command, int& threads, const std::stri
       ->capture_default_str();
 }
 
+CLI::Validator decimal_digits(const std::string& option) {
+  return CLI::Validator(
+      [option](std::string& text) -> std::string {
+        const bool ok = !text.empty() && text.size() <= 10 &&
+                        text.find_first_not_of("0123456789") == std::string::npos;
+        return ok ? ""
+                  : option + " = '" + text.substr(0, 40) +
+                        "': must be a whole number written in decimal digits only";
+      },
+      "N");
+}
+
 CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help) {
   const CLI::Validator digits(
       [](std::string& text) -> std::string {

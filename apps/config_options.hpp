@@ -29,6 +29,10 @@ void add_config_options(CLI::App* command, ConfigOptions& options);
 // "2^64" and more, "1e26", "" and anything else with exit status 2.
 CLI::Option* add_seed_option(CLI::App* command, std::uint64_t& seed, const std::string& help);
 
+// A validator for a count written in decimal digits only (no sign, space, "0x" or empty
+// text, which CLI11's integer parsing would take); the range is the option's own check.
+CLI::Validator decimal_digits(const std::string& option);
+
 // `--gap none|planner|oracle|planner,oracle` (experiments::parse_gap_references checks it).
 CLI::Option* add_gap_option(CLI::App* command, std::string& gap);
 

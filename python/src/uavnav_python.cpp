@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -11,7 +12,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -33,6 +36,7 @@
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/experiments/train.hpp"
+#include "uavnav/experiments/work_estimate.hpp"
 
 namespace py = pybind11;
 
@@ -545,12 +549,45 @@ struct VectorInfo {
   }
 };
 
+// A request larger than the machine (Python's MemoryError, with the estimate and the key).
+class MemoryLimit : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Bytes per environment of a VectorEnv: its episode state (about 200 B per device with the
+// on-demand gain storage; 16-20 KB measured at Table I's 100 devices) and its rows of the
+// output arrays.
+double vector_env_bytes_per_env(const Scenario& scenario) {
+  const ScenarioConfig& c = scenario.config().scenario;
+  const double devices = std::max(c.num_devices, c.num_devices_max);
+  return 2048.0 + 200.0 * devices + 4.0 * scenario.obs_size() + scenario.num_actions() + 128.0;
+}
+
+// Refuses, before anything is allocated, a VectorEnv larger than the machine's memory: the
+// estimate is named with the key to change (MemoryError), never a process killed midway.
+void check_vector_env_memory(const Scenario& scenario, std::size_t num_envs) {
+  const double need = vector_env_bytes_per_env(scenario) * static_cast<double>(num_envs);
+  const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                      static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > 0.8 * have) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "num_envs = %zu: about %.1f GiB (%.0f KB per env), more than 80%% of this "
+                  "machine's %.1f GiB; use fewer envs (or fewer scenario.num_devices)",
+                  num_envs, need / 1073741824.0, vector_env_bytes_per_env(scenario) / 1024.0,
+                  have / 1073741824.0);
+    throw MemoryLimit(text);
+  }
+}
+
 // Checked before anything is built: a bad count must not start threads first.
-std::size_t checked_num_envs(int num_envs, int num_threads) {
+std::size_t checked_num_envs(int num_envs, int num_threads, const Scenario& scenario) {
   if (num_envs < 1 || num_envs > 1000000)
     throw ConfigError("num_envs = " + std::to_string(num_envs) + ": allowed 1..1000000");
   if (num_threads < 1 || num_threads > 1024)
     throw ConfigError("num_threads = " + std::to_string(num_threads) + ": allowed 1..1024");
+  check_vector_env_memory(scenario, static_cast<std::size_t>(num_envs));
   return static_cast<std::size_t>(num_envs);
 }
 
@@ -565,7 +602,7 @@ class VectorEnv {
       : scenario_(config_path, overrides, seed, obs_mode, env::GainStorage::kOnDemand),
         mask_(parse_mask_kind(mask)),
         strict_(strict),
-        slots_(checked_num_envs(num_envs, num_threads)),
+        slots_(checked_num_envs(num_envs, num_threads, scenario_)),
         pool_(num_threads),
         info_(static_cast<py::ssize_t>(num_envs)) {
     legal_moves_.resize(slots_.size() * static_cast<std::size_t>(scenario_.game().num_uavs()));
@@ -789,6 +826,10 @@ class Policy {
   Policy(const std::string& spec, const Env& env, int search_candidates)
       : game_(env.scenario().game_ptr()), policy_(experiments::make_policy(spec, *game_)) {
     name_ = policy_->name();
+    // An episode that cannot finish is refused here, as by the commands (the estimate of a
+    // long one goes to stderr).
+    experiments::check_work(
+        experiments::estimate_episode_work(game_->config(), spec, search_candidates), 1, std::cerr);
     if (search_candidates == 0) return;
     experiments::check_search_candidates(search_candidates, "search_candidates");
     if (!experiments::is_model_spec(spec)) {
@@ -867,6 +908,7 @@ PYBIND11_MODULE(_uavnav, m) {
   m.doc() = "uavnav's C++ core (docs/python.md); use the uavnav package, not this module";
   py::register_exception<u::ConfigError>(m, "ConfigError", PyExc_ValueError);
   py::register_exception<u::InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<MemoryLimit>(m, "MemoryLimitError", PyExc_MemoryError);
 
   py::class_<Env>(m, "Env")
       .def(py::init<const std::string&, const std::vector<std::string>&, std::uint64_t,

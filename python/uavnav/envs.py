@@ -153,6 +153,14 @@ class UavRelayEnv(EnvBase):
             info["action_mask"] = info["safe_action_mask"]
         return info
 
+    def __copy__(self):
+        raise TypeError("UavRelayEnv cannot be copied: the copy would share the C++ state; "
+                        "make another UavRelayEnv with the same config and seed")
+
+    def __deepcopy__(self, memo):
+        raise TypeError("UavRelayEnv cannot be deep-copied: make another UavRelayEnv with the "
+                        "same config and seed, and reset it to the same episode")
+
     def action_masks(self):
         """The agents' action set A_{s_t} (1 = allowed), as sb3-contrib's MaskablePPO asks."""
         return self._core.mask("safe")

@@ -41,6 +41,13 @@ class ParallelUavRelayEnv(_ParallelBase):
         self.state_space = Box(0.0, 1.0, self.env.observation_space.shape, np.float32)
         self._last_obs = None
 
+    def __copy__(self):
+        raise TypeError("ParallelUavRelayEnv cannot be copied: the copy would share the C++ "
+                        "state; make another one")
+
+    def __deepcopy__(self, memo):
+        raise TypeError("ParallelUavRelayEnv cannot be deep-copied: make another one")
+
     def observation_space(self, agent):
         return self.observation_spaces[agent]
 

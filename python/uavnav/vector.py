@@ -134,6 +134,18 @@ class VectorEnv(VectorEnvBase):
         self._user_attrs[name] = list(values)
 
     # -- uavnav's own ----------------------------------------------------------------------
+    def __copy__(self):
+        raise TypeError("VectorEnv cannot be copied: the copy would share the C++ envs; make "
+                        "another VectorEnv")
+
+    def __deepcopy__(self, memo):
+        raise TypeError("VectorEnv cannot be deep-copied: make another VectorEnv")
+
+    @property
+    def num_threads(self):
+        """The threads stepping the envs (fewer than asked when the system refused some)."""
+        return self._core.num_threads
+
     def metrics(self, index):
         """Env `index`'s metrics of its current episode so far."""
         return self._core.metrics(whole_number("index", index, 0, self.num_envs - 1))

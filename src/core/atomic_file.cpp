@@ -141,6 +141,11 @@ DirectoryLock::DirectoryLock(const std::string& dir) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw ConfigError("--out '" + dir + "' exists and is not a directory");
   }
+  if (fs::is_symlink(fs::symlink_status(dir, ec)) && !fs::exists(dir, ec)) {
+    throw ConfigError("--out '" + dir + "' is a symbolic link to '" +
+                      fs::read_symlink(dir, ec).string() +
+                      "', which does not exist; create that directory or choose another --out");
+  }
   fs::create_directories(dir, ec);
   if (ec) throw ConfigError("--out '" + dir + "': cannot create the directory: " + ec.message());
   const std::string path = (fs::path(dir) / ".uavnav.lock").string();

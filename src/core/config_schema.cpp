@@ -304,13 +304,35 @@ std::string location(std::string_view source, const toml::source_region& region)
   return s + ": ";
 }
 
+std::string_view trim(std::string_view s);
+
+// Line `line` (1-based) of `text`, without its end of line.
+std::string_view source_line(std::string_view text, std::size_t line) {
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k < line && begin != std::string_view::npos; ++k) {
+    begin = text.find('\n', begin);
+    if (begin != std::string_view::npos) ++begin;
+  }
+  if (begin == std::string_view::npos || begin > text.size()) return {};
+  const std::size_t end = text.find('\n', begin);
+  return text.substr(begin, end == std::string_view::npos ? text.size() - begin : end - begin);
+}
+
 toml::table parse_toml(std::string_view text, std::string_view source) {
   check_toml_nesting(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw ConfigError(location(source, e.source()) +
-                      "malformed TOML: " + printable(e.description(), 200));
+    const std::string_view what = e.description();
+    if (what.find("cannot redefine existing") != std::string_view::npos) {
+      // toml++ garbles a quoted key in this message ('"gagagamma" ' for "gagamma"): the key
+      // as written on its line instead.
+      const std::string_view line = source_line(text, e.source().begin.line);
+      const std::string_view key = trim(line.substr(0, line.find('=')));
+      throw ConfigError(location(source, e.source()) + "the key " + printable(key, 100) +
+                        " is defined twice (TOML allows each key once per table)");
+    }
+    throw ConfigError(location(source, e.source()) + "malformed TOML: " + printable(what, 200));
   }
 }
 

@@ -26,6 +26,15 @@ void valid_actions(const State& state, std::vector<std::uint8_t>& mask,
   if (candidates.empty()) throw std::logic_error("state has no valid joint action");
 }
 
+// Every baseline refuses a terminal state the same way (an episode that is over has no
+// action; stay and patrol would otherwise return one).
+void require_live(const State& state, const char* who) {
+  if (state.is_terminal()) {
+    throw std::logic_error(std::string(who) + ": the episode is over (terminal state at slot " +
+                           std::to_string(state.time_slot()) + "); no action to choose");
+  }
+}
+
 }  // namespace
 
 // ---- random -------------------------------------------------------------------------------
@@ -35,6 +44,7 @@ void RandomPolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int RandomPolicy::select_action(const State& state) {
+  require_live(state, "random policy");
   valid_actions(state, mask_, candidates_);
   return candidates_[rng_.uniform_int(static_cast<std::uint32_t>(candidates_.size()))];
 }
@@ -42,7 +52,7 @@ int RandomPolicy::select_action(const State& state) {
 // ---- stay ---------------------------------------------------------------------------------
 
 int StayPolicy::select_action(const State& state) {
-  (void)state;
+  require_live(state, "stay policy");
   return 0;
 }
 
@@ -69,6 +79,7 @@ void GreedyPolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int GreedyPolicy::select_action(const State& state) {
+  require_live(state, "greedy policy");
   const UavState* uav = &UavState::of(state, "greedy policy");
   if (!scratch_ || &scratch_->game() != &uav->game()) {
     scratch_ = std::make_unique<UavState>(uav->game());
@@ -126,6 +137,7 @@ void RandomSafePolicy::begin_episode(std::uint64_t episode_seed) {
 }
 
 int RandomSafePolicy::select_action(const State& state) {
+  require_live(state, "random-safe policy");
   const UavState& uav = UavState::of(state, "random-safe policy");
   if (&uav.game() != &game_) throw std::invalid_argument("random-safe: state of another game");
   valid_actions(state, mask_, candidates_);
@@ -318,6 +330,7 @@ int PatrolPolicy::next_point(int uav, int current_point) {
 }
 
 int PatrolPolicy::select_action(const State& state) {
+  require_live(state, "patrol policy");
   const UavState& uav = UavState::of(state, "patrol policy");
   if (&uav.game() != &game_) throw std::invalid_argument("patrol: state of another game");
   if (!planned_ || state.time_slot() == 0) plan(uav);

@@ -1,5 +1,6 @@
 // `uavnav evaluate` (Algorithm 1, step 3): a trained model on its own scenario's test
 // episodes, with the optional gaps to the references. Split from train.cpp.
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/simulate.hpp"
 #include "uavnav/experiments/train.hpp"
+#include "uavnav/experiments/work_estimate.hpp"
 #include "uavnav/rl/model_file.hpp"
 
 namespace uavnav::experiments {
@@ -32,6 +34,9 @@ EvaluateReport evaluate(const std::string& model_dir, int episodes, std::uint64_
   out.train_episodes = model.meta.episodes;
   for (const auto& reference : gap_references)  // fail early
     (void)make_builtin_policy(reference, game);
+  check_work(estimate_episode_work(config, out.algo, search_candidates), episodes, std::cerr);
+  for (const auto& reference : gap_references)
+    check_work(estimate_episode_work(config, reference), episodes, std::cerr);
   const rl::QHead head = model_head(model.meta, game, path);
   const env::AgentView view = model_view(model.meta, path);
   const PolicyFactory make = [&]() -> std::unique_ptr<env::Policy> {

@@ -243,7 +243,12 @@ ExperimentSpec load_experiment(const std::string& path) {
   spec.algorithms = get_strings(*exp, "algorithms", path, true);
   if (spec.algorithms.empty()) fail(path, "algorithms must not be empty");
   const std::vector<std::string> known = known_algorithms();
-  for (const auto& a : spec.algorithms) {
+  for (std::size_t i = 0; i < spec.algorithms.size(); ++i) {
+    const std::string& a = spec.algorithms[i];
+    if (std::find(spec.algorithms.begin(), spec.algorithms.begin() + i, a) !=
+        spec.algorithms.begin() + i) {
+      fail(path, "algorithm '" + a + "' is listed twice in algorithms (each once)");
+    }
     if (std::find(known.begin(), known.end(), a) == known.end() && search_candidates_of(a) == 0) {
       fail(path, "algorithm '" + a + "' is not one of " + join(known) +
                      ", uavnav+searchK (K = 1.." + std::to_string(kMaxJointActions) + ")");

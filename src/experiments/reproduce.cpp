@@ -23,6 +23,7 @@
 #include "uavnav/experiments/config_io.hpp"
 #include "uavnav/experiments/plotting.hpp"
 #include "uavnav/experiments/report.hpp"
+#include "uavnav/experiments/work_estimate.hpp"
 #include "uavnav/rl/config_rules.hpp"
 #include "uavnav/rl/dqn.hpp"
 
@@ -142,8 +143,15 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
   // Every job's feasibility before the first runs (promise 11): a job that would be refused
   // when it starts (the oracle beyond its exact range, demonstrations that do not fit the
   // replay memory) fails the whole run now.
+  WorkEstimate largest_work;
+  double total_cpu_s = 0.0;
   for (const auto& job : jobs) {
     try {
+      WorkEstimate work =
+          estimate_episode_work(job.config, job.algorithm, search_candidates_of(job.algorithm));
+      check_work(work, 1, std::cerr);  // refuses an episode that cannot finish
+      total_cpu_s += work.episode_cpu_s * job.test_episodes;
+      if (work.episode_cpu_s > largest_work.episode_cpu_s) largest_work = std::move(work);
       if (job.algorithm == "oracle") env::check_oracle_instance(job.config);
       if (is_learning_algorithm(job.algorithm)) {
         const rl::Algo algo = rl::parse_algo(trained_algorithm(job.algorithm));
@@ -153,6 +161,12 @@ int reproduce(const ReproduceOptions& options, const JobFunction& job_fn) {
     } catch (const ConfigError& e) {
       throw ConfigError("job " + job.description + ": " + e.what() + "; nothing was run");
     }
+  }
+  if (mpi.rank == 0 && total_cpu_s > kTellCpuS) {
+    std::fprintf(stderr,
+                 "uavnav reproduce: estimated work of the test episodes: up to %.3g CPU-hours "
+                 "(most per episode: %s)\n",
+                 total_cpu_s / 3600.0, largest_work.what.c_str());
   }
 
   RunnerOptions runner;

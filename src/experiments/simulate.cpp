@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "uavnav/env/uav_env.hpp"
 #include "uavnav/experiments/train.hpp"
 #include "uavnav/experiments/verdict.hpp"
+#include "uavnav/experiments/work_estimate.hpp"
 
 namespace uavnav::experiments {
 
@@ -193,6 +195,9 @@ SimulateReport simulate(const Config& config, const std::string& policy_spec, in
   const env::UavGame game(config, seed);
   (void)make_policy(policy_spec, game);  // fail early, before any thread
   for (const auto& reference : gap_references) (void)make_builtin_policy(reference, game);
+  check_work(estimate_episode_work(config, policy_spec), episodes, std::cerr);
+  for (const auto& reference : gap_references)
+    check_work(estimate_episode_work(config, reference), episodes, std::cerr);
   SimulateReport report;
   report.policy = policy_spec;
   report.seed = seed;

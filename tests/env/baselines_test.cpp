@@ -519,3 +519,31 @@ TEST(MakeBaselinePolicy, KnowsEveryNameAndRejectsOthers) {
 
 }  // namespace
 }  // namespace uavnav::env
+
+namespace uavnav::env {
+namespace {
+
+// Every baseline refuses a terminal state the same way (stay and patrol used to return an
+// action after the episode was over).
+TEST(Baselines, EveryBaselineRefusesATerminalState) {
+  Config c;
+  c.scenario.num_points = 6;
+  c.scenario.horizon_slots = 3;
+  const UavGame game(c, 2);
+  auto state = game.new_state(5);
+  while (!state->is_terminal()) state->apply_action(0);
+  for (const std::string& name : baseline_policy_names()) {
+    auto policy = make_baseline_policy(name, game);
+    policy->begin_episode(5);
+    try {
+      (void)policy->select_action(*state);
+      ADD_FAILURE() << name << " chose an action on a terminal state";
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("the episode is over"), std::string::npos)
+          << name << ": " << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uavnav::env
