@@ -30,6 +30,10 @@ def config_args(config=None):
         overrides = []
         for key, value in config.items():
             if isinstance(value, dict):
+                if not isinstance(key, str) or "." in key or not value:
+                    raise ValueError(f"config[{key!r}] = {value!r}: a dict value is a section's "
+                                     "keys ({'scenario': {'num_points': 10}}), so its key must be "
+                                     "a section name and the dict not empty")
                 overrides += [f"{key}.{k}={_toml_value(v)}" for k, v in value.items()]
             else:
                 overrides.append(f"{key}={_toml_value(value)}")
