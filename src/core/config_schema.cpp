@@ -329,7 +329,8 @@ toml::table parse_toml(std::string_view text, std::string_view source) {
       // as written on its line instead.
       const std::string_view line = source_line(text, e.source().begin.line);
       const std::string_view key = trim(line.substr(0, line.find('=')));
-      throw ConfigError(location(source, e.source()) + "the key " + printable(key, 100) +
+      throw ConfigError(location(source, e.source()) + "malformed TOML: the key " +
+                        printable(key, 100) +
                         " is defined twice (TOML allows each key once per table)");
     }
     throw ConfigError(location(source, e.source()) + "malformed TOML: " + printable(what, 200));

@@ -243,7 +243,8 @@ TEST(Hardening, MinorPromisesSecondPass) {
   write_file_atomic((dir / "keys.toml").string(), "[agent]\n\"gagamma\" = 1\n\"gagamma\" = 2\n");
   const CliRun keys = run("config --config " + (dir / "keys.toml").string());
   EXPECT_EQ(keys.status, 2) << keys.output;
-  EXPECT_TRUE(contains(keys.output, "the key \"gagamma\" is defined twice")) << keys.output;
+  EXPECT_TRUE(contains(keys.output, "malformed TOML: the key \"gagamma\" is defined twice"))
+      << keys.output;
 }
 
 }  // namespace

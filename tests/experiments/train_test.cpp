@@ -326,7 +326,7 @@ TEST(TrainCli, TrainEvaluateSimulateAndRefusals) {
   EXPECT_EQ(run_cli("train --algo ppo --out " + d).status, 2);
   const CliResult search = run_cli("evaluate --model " + d + " --search-candidates -3");
   EXPECT_EQ(search.status, 2) << search.out;
-  EXPECT_NE(search.out.find("--search-candidates = -3"), std::string::npos) << search.out;
+  EXPECT_NE(search.out.find("--search-candidates = '-3'"), std::string::npos) << search.out;
 }
 
 }  // namespace
