@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -469,27 +470,39 @@ class ExclusiveCall {
   std::atomic<bool>& busy_;
 };
 
+// An array whose memory the env owns (a capsule is its base): numpy refuses to resize it in
+// place ("it does not own its data"), so the pointers the env keeps stay valid whatever the
+// caller does to the arrays it was given.
+template <class T>
+py::array_t<T> env_owned_array(std::vector<py::ssize_t> shape) {
+  py::ssize_t n = 1;
+  for (const py::ssize_t d : shape) n *= d;
+  T* data = new T[static_cast<std::size_t>(std::max<py::ssize_t>(n, 1))]();
+  const py::capsule owner(data, [](void* p) { delete[] static_cast<T*>(p); });
+  return py::array_t<T>(shape, data, owner);
+}
+
 // The per-env quantities of a vector step, in Gymnasium's vector info format: one array per
 // key, filled in place by every call (docs/python.md, "VectorEnv").
 struct VectorInfo {
   explicit VectorInfo(py::ssize_t n)
-      : present(n),
-        has_step(n),
-        slot(n),
-        episode_seed(n),
-        played_action(n),
-        invalid_action(n),
-        invalid_moves(n),
-        ee_bit_per_j(n),
-        normalised_ee(n),
-        mean_aoi(n),
-        uplink_bits(n),
-        delivered_bits(n),
-        energy_j(n),
-        trajectory_violated(n),
-        coverage_violated(n),
-        energy_violated(n),
-        aoi_violated(n),
+      : present(env_owned_array<bool>({n})),
+        has_step(env_owned_array<bool>({n})),
+        slot(env_owned_array<std::int64_t>({n})),
+        episode_seed(env_owned_array<std::uint64_t>({n})),
+        played_action(env_owned_array<std::int64_t>({n})),
+        invalid_action(env_owned_array<bool>({n})),
+        invalid_moves(env_owned_array<std::int64_t>({n})),
+        ee_bit_per_j(env_owned_array<double>({n})),
+        normalised_ee(env_owned_array<double>({n})),
+        mean_aoi(env_owned_array<double>({n})),
+        uplink_bits(env_owned_array<double>({n})),
+        delivered_bits(env_owned_array<double>({n})),
+        energy_j(env_owned_array<double>({n})),
+        trajectory_violated(env_owned_array<bool>({n})),
+        coverage_violated(env_owned_array<bool>({n})),
+        energy_violated(env_owned_array<bool>({n})),
+        aoi_violated(env_owned_array<bool>({n})),
         row{present.mutable_data(),
             has_step.mutable_data(),
             slot.mutable_data(),
@@ -568,13 +581,21 @@ double vector_env_bytes_per_env(const Scenario& scenario) {
 // estimate is named with the key to change (MemoryError), never a process killed midway.
 void check_vector_env_memory(const Scenario& scenario, std::size_t num_envs) {
   const double need = vector_env_bytes_per_env(scenario) * static_cast<double>(num_envs);
-  const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
-                      static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  // The machine's memory, or the process's limit (ulimit -v, -d) where that is lower: past
+  // it an allocation fails where no error can be raised cleanly any more.
+  double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  for (const int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    struct rlimit limit {};
+    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+      have = std::min(have, static_cast<double>(limit.rlim_cur));
+  }
   if (have > 0 && need > 0.8 * have) {
     char text[256];
     std::snprintf(text, sizeof text,
-                  "num_envs = %zu: about %.1f GiB (%.0f KB per env), more than 80%% of this "
-                  "machine's %.1f GiB; use fewer envs (or fewer scenario.num_devices)",
+                  "num_envs = %zu: about %.1f GiB (%.0f KB per env), more than 80%% of the "
+                  "%.1f GiB this process may use; use fewer envs (or fewer "
+                  "scenario.num_devices)",
                   num_envs, need / 1073741824.0, vector_env_bytes_per_env(scenario) / 1024.0,
                   have / 1073741824.0);
     throw MemoryLimit(text);
@@ -613,11 +634,11 @@ class VectorEnv {
     // The output arrays are allocated once and refilled by every call (no allocation, and no
     // page faults of fresh large arrays, per step).
     const auto n = static_cast<py::ssize_t>(slots_.size());
-    obs_ = py::array_t<float>({n, static_cast<py::ssize_t>(scenario_.obs_size())});
-    masks_ = py::array_t<Mask>({n, static_cast<py::ssize_t>(scenario_.num_actions())});
-    rewards_ = py::array_t<double>(n);
-    terminated_ = py::array_t<bool>(n);
-    truncated_ = py::array_t<bool>(n);
+    obs_ = env_owned_array<float>({n, static_cast<py::ssize_t>(scenario_.obs_size())});
+    masks_ = env_owned_array<Mask>({n, static_cast<py::ssize_t>(scenario_.num_actions())});
+    rewards_ = env_owned_array<double>({n});
+    terminated_ = env_owned_array<bool>({n});
+    truncated_ = env_owned_array<bool>({n});
   }
 
   std::size_t size() const { return slots_.size(); }

@@ -276,3 +276,27 @@ def test_fuzz_pass_no_crash_no_hang_no_silent_acceptance(seed):
     out = p.stdout + p.stderr
     assert p.returncode == 0, out[-2000:]  # no crash, no unexpected exception
     assert "FUZZ OK" in out and "accepted bad: []" in out, out[-2000:]
+
+
+def test_output_arrays_cannot_be_resized_under_the_env():
+    """The arrays a VectorEnv returns are its own memory: resizing one in place is refused by
+    numpy, so the env never writes past a buffer that the caller shrank."""
+    vec = uavnav.VectorEnv(4, config=SMALL, seed=1)
+    obs, info = vec.reset()
+    for array in (obs, info["action_mask"], info["slot"]):
+        with pytest.raises(ValueError, match="does not own its data"):
+            array.resize((1,), refcheck=False)
+    obs, rewards, *_ = vec.step(np.zeros(4, dtype=np.int64))
+    assert obs.shape[0] == 4 and rewards.shape == (4,)
+
+
+def test_a_vector_env_past_the_memory_limit_is_a_memory_error():
+    code, out = run_python("""
+        import uavnav
+        try:
+            uavnav.VectorEnv(300000)
+            print("accepted")
+        except MemoryError as e:
+            print("MemoryError:", e)
+    """, prefix="ulimit -v 4194304;", timeout=60)
+    assert code == 0 and "MemoryError: num_envs = 300000" in out, out
