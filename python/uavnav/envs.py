@@ -4,7 +4,6 @@ import warnings
 import numpy as np
 
 from . import _uavnav
-
 from ._compat import Box, Discrete, EnvBase
 
 _UINT64_LIMIT = 2**64

@@ -3,7 +3,7 @@ PettingZoo is importable (docs/python.md, "Multi-agent view")."""
 import numpy as np
 
 from ._compat import Box, Discrete
-from .envs import UavRelayEnv, whole_number
+from .envs import UavRelayEnv, invalid_action_rule, whole_number
 
 try:
     from pettingzoo import ParallelEnv as _ParallelBase
@@ -27,11 +27,9 @@ class ParallelUavRelayEnv(_ParallelBase):
 
     def __init__(self, config=None, seed=1, obs_mode="env", render_mode=None,
                  invalid_action="stay"):
+        self._strict = invalid_action_rule(invalid_action)  # checked per agent in step()
         self.env = UavRelayEnv(config=config, seed=seed, obs_mode=obs_mode,
                                render_mode=render_mode, invalid_action="stay")
-        if invalid_action not in ("stay", "raise"):
-            raise ValueError(f"invalid_action = {invalid_action!r}: allowed 'stay', 'raise'")
-        self._strict = invalid_action == "raise"
         self.render_mode = render_mode
         self.possible_agents = [f"uav_{u}" for u in range(self.env.num_uavs)]
         self.agents = []
