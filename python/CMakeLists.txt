@@ -5,19 +5,8 @@
 # Debian's /usr/bin/python3 (where python3-numpy and python3-pytest live), so the first of
 # UAVNAV_PYTHON, python3 on PATH and /usr/bin/python3 that imports numpy is used, and named.
 set(UAVNAV_PYTHON "" CACHE FILEPATH "Python interpreter for the bindings (must have numpy)")
-set(candidates ${UAVNAV_PYTHON})
-find_program(path_python3 NAMES python3 NO_CACHE)
-list(APPEND candidates ${path_python3} /usr/bin/python3)
-set(chosen "")
-foreach(candidate IN LISTS candidates)
-  if(candidate AND EXISTS "${candidate}" AND NOT chosen)
-    execute_process(COMMAND "${candidate}" -c "import numpy"
-                    RESULT_VARIABLE has_numpy OUTPUT_QUIET ERROR_QUIET)
-    if(has_numpy EQUAL 0)
-      set(chosen "${candidate}")
-    endif()
-  endif()
-endforeach()
+include(${PROJECT_SOURCE_DIR}/cmake/UavnavFindPython.cmake)
+uavnav_find_python(numpy chosen candidates)
 if(NOT chosen)
   message(WARNING "uavnav: no Python interpreter with numpy (tried: ${candidates}); the "
                   "Python module is not built. scripts/bootstrap.sh installs python3-numpy.")

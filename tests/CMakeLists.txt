@@ -45,19 +45,8 @@ endif()
 # only: the first of UAVNAV_PYTHON, python3 on PATH and /usr/bin/python3 that imports pytest
 # runs them. Registered whenever tests are: without pytest (python3-pytest, which
 # scripts/bootstrap.sh installs) the pytest fails.
-set(protocol_candidates ${UAVNAV_PYTHON})
-find_program(protocol_python3 NAMES python3 NO_CACHE)
-list(APPEND protocol_candidates ${protocol_python3} /usr/bin/python3)
-set(protocol_python "")
-foreach(candidate IN LISTS protocol_candidates)
-  if(candidate AND EXISTS "${candidate}" AND NOT protocol_python)
-    execute_process(COMMAND "${candidate}" -c "import pytest"
-                    RESULT_VARIABLE has_pytest OUTPUT_QUIET ERROR_QUIET)
-    if(has_pytest EQUAL 0)
-      set(protocol_python "${candidate}")
-    endif()
-  endif()
-endforeach()
+include(${PROJECT_SOURCE_DIR}/cmake/UavnavFindPython.cmake)
+uavnav_find_python(pytest protocol_python protocol_candidates)
 if(NOT protocol_python)
   message(WARNING "uavnav: no Python with pytest (tried: ${protocol_candidates}); "
                   "Scripts.pytest will fail. scripts/bootstrap.sh installs python3-pytest.")

@@ -13,12 +13,9 @@ struct CliRun {
   std::string output;  // stdout and stderr together (or stdout alone)
 };
 
-// Runs `uavnav ARGS` through the shell with a 60 s timeout, so that a hang fails the test
-// instead of blocking the suite. With stdout_only, stderr is discarded.
-inline CliRun run_uavnav(const std::string& args, bool stdout_only = false) {
+// Runs a shell command line and collects what it prints on stdout.
+inline CliRun run_command(const std::string& command) {
   CliRun r;
-  const std::string command = "timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args +
-                              (stdout_only ? " 2>/dev/null" : " 2>&1");
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
   char buffer[4096];
@@ -26,6 +23,13 @@ inline CliRun run_uavnav(const std::string& args, bool stdout_only = false) {
   const int status = pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+// Runs `uavnav ARGS` through the shell with a 60 s timeout, so that a hang fails the test
+// instead of blocking the suite. With stdout_only, stderr is discarded.
+inline CliRun run_uavnav(const std::string& args, bool stdout_only = false) {
+  return run_command("timeout -s KILL 60 " + std::string(UAVNAV_CLI_PATH) + " " + args +
+                     (stdout_only ? " 2>/dev/null" : " 2>&1"));
 }
 
 // `text` single-quoted for the shell of run_uavnav (' written as '\'').

@@ -5,7 +5,6 @@
 // the built command the way a user would. The Python classes are in python/tests.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -25,16 +24,8 @@ CliRun run(const std::string& args) { return uavnav::cli_test::run_uavnav(args);
 // `uavnav ARGS` after a shell prefix (a cd, a ulimit), killed after `timeout_s` (60 s, as
 // run_uavnav).
 CliRun run_after(const std::string& prefix, const std::string& args, int timeout_s = 60) {
-  CliRun r;
-  const std::string command = prefix + " timeout -s KILL " + std::to_string(timeout_s) + " " +
-                              std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
+  return uavnav::cli_test::run_command(prefix + " timeout -s KILL " + std::to_string(timeout_s) +
+                                       " " + std::string(UAVNAV_CLI_PATH) + " " + args + " 2>&1");
 }
 
 fs::path fresh(const std::string& name) {
