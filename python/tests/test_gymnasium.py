@@ -138,17 +138,20 @@ def sub_env(i, seed=5, config=SHORT):
 
 
 def play_both(sync, ours, steps, seed):
-    """Steps Gymnasium's vector env and uavnav.VectorEnv with the same actions and checks
-    that every array and every info key they share are equal, autoresets included."""
+    """Steps Gymnasium's vector env and uavnav.VectorEnv with the same actions (masked, and
+    every other step unmasked) and checks that every array and every info key they share are
+    equal, autoresets and invalid moves included."""
     rng = np.random.default_rng(seed)
     o1, i1 = sync.reset(seed=[seed] * sync.num_envs)
     o2, i2 = ours.reset(seed=seed)
     assert np.array_equal(o1, o2)
     assert np.array_equal(i1["episode_seed"], i2["episode_seed"])
     resets = 0
-    for _ in range(steps):
+    for step in range(steps):
         masks = i2["action_mask"]
         actions = np.array([rng.choice(np.flatnonzero(m)) for m in masks], dtype=np.int64)
+        if step % 2:  # unmasked: the vector env's invalid-move rule must be the single env's
+            actions = rng.integers(masks.shape[1], size=len(masks)).astype(np.int64)
         o1, r1, t1, u1, i1 = sync.step(actions)
         o2, r2, t2, u2, i2 = ours.step(actions)
         assert np.array_equal(o1, o2) and np.array_equal(r1, r2)
