@@ -133,6 +133,11 @@ def test_training_episode_then_reset_plays_test_episode_zero():
     (lambda: uavnav.simulate("greedy", episodes=2**40, config=SMALL), "episodes"),
     (lambda: uavnav.simulate("greedy", threads=-1, config=SMALL), "threads"),
     (lambda: uavnav.UavRelayEnv(config=SMALL).reset(options=1), "options"),
+    (lambda: uavnav.make_policy("greedy", uavnav.UavRelayEnv(config=SMALL),
+                                search_candidates=2**40), "search_candidates"),
+    (lambda: uavnav.make_policy("greedy", uavnav.UavRelayEnv(config=SMALL),
+                                search_candidates=1.5), "search_candidates"),
+    (lambda: uavnav.simulate("greedy", episodes=2, gap="nope", config=SMALL), "gap = 'nope'"),
 ])
 def test_bad_arguments_raise_value_errors_naming_them(call, name):
     with pytest.raises(ValueError, match=name):
@@ -258,6 +263,11 @@ for k in range(int(sys.argv[2])):
             try:
                 uavnav.make_policy(bad if isinstance(bad, str) else "nope", env)
                 accepted_bad.append(("make_policy", repr(bad)))
+            except expected:
+                pass
+            try:  # every BAD_VALUE is a bad count of search candidates too
+                uavnav.make_policy("greedy", env, search_candidates=bad)
+                accepted_bad.append(("search_candidates", repr(bad)))
             except expected:
                 pass
     except expected as e:

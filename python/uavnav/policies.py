@@ -13,7 +13,8 @@ class Policy:
     def __init__(self, spec, env=None, search_candidates=0):
         self.spec = str(spec)
         self.name = self.spec
-        self.search_candidates = int(search_candidates)
+        # The range is the core's (check_search_candidates); here only a whole number.
+        self.search_candidates = whole_number("search_candidates", search_candidates, 0, 2**31 - 1)
         self._env_core = None
         self._core = None
         if env is not None:
@@ -56,7 +57,10 @@ def simulate(policy, episodes=100, seed=1, config=None, gap=None, threads=1):
     seed = whole_number("seed", seed)
     threads = whole_number("threads", threads, 0, 4096)  # as the CLI's --threads
     if isinstance(policy, str):
-        refs = [] if gap in (None, "none") else [g for g in str(gap).split(",")]
+        refs = [] if gap in (None, "none") else str(gap).split(",")
+        if any(r not in ("planner", "oracle") for r in refs):
+            raise ValueError(f"gap = {gap!r}: allowed None, 'none', 'planner', 'oracle', "
+                             "'planner,oracle'")
         return _uavnav.simulate(policy, episodes, seed, path, overrides, refs, threads)
     if not callable(policy):
         raise ValueError(f"policy = {policy!r}: a spec string or a callable f(env) -> action")
