@@ -236,13 +236,12 @@ std::vector<nlohmann::json> run_jobs(const std::vector<JobSpec>& jobs, const Job
           job, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), ok);
     }
   };
+  const int wanted = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
   std::vector<std::thread> pool;
+  // The calling thread is the first worker; the others as many as the system starts.
   const int threads =
-      1 + static_cast<int>(start_threads(
-              pool,
-              static_cast<std::size_t>(
-                  std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size()))) - 1),
-              [&](std::size_t) { return std::thread(worker); }));
+      1 + static_cast<int>(start_threads(pool, static_cast<std::size_t>(wanted - 1),
+                                         [&](std::size_t) { return std::thread(worker); }));
   worker();
   for (auto& th : pool) th.join();
 
