@@ -57,7 +57,8 @@ def test_concurrent_use_of_one_vector_env_is_a_clear_error():
 def test_threads_that_cannot_start_are_skipped():
     code, out = run_python("""
         import uavnav
-        r = uavnav.simulate("greedy", episodes=200, seed=1, config={"scenario.num_points": 6},
+        # 2000 threads of 8 MiB stacks cannot fit in 2 GB of address space: some must fail.
+        r = uavnav.simulate("greedy", episodes=2000, seed=1, config={"scenario.num_points": 6},
                             threads=3000)
         vec = uavnav.VectorEnv(8, config={"scenario.num_points": 6}, num_threads=1024)
         vec.reset()
@@ -68,7 +69,7 @@ def test_threads_that_cannot_start_are_skipped():
     assert "going on with those" in out  # the system refused some: said, not fatal
     threads = int(out.split("threads ")[1].split()[0])
     assert 1 <= threads < 1024
-    plain = uavnav.simulate("greedy", episodes=200, seed=1, config={"scenario.num_points": 6})
+    plain = uavnav.simulate("greedy", episodes=2000, seed=1, config={"scenario.num_points": 6})
     assert f"reward {plain['metrics']['cumulative_reward']['mean']!r}" in out  # same numbers
 
 
