@@ -80,8 +80,9 @@ void agent_observation(const UavState& state, const AgentView& view, std::span<f
       const int before = state.uncovered_points();
       for (int a = 0; a < n; ++a) {
         if (mask[a] == 0) continue;
-        prior[a] = static_cast<float>(one_step_reward(state, a, view.shaping == Shaping::kCoverage,
-                                                      before, *scratch, view.aoi_miss_ee_weight));
+        prior[a] = static_cast<float>(
+            one_step_reward(state, a, view.shaping == Shaping::kCoverage ? 1.0 : 0.0, before,
+                            *scratch, view.aoi_miss_ee_weight));
       }
     }
   }
@@ -157,7 +158,7 @@ double AgentState::apply_action(int joint_action) {
   const bool coverage = view_.shaping == Shaping::kCoverage;
   const int before = coverage ? base_->uncovered_points() : 0;
   const double reward = base_->apply_action(joint_action);
-  return training_reward(*base_, reward, coverage, before, view_.aoi_miss_ee_weight);
+  return training_reward(*base_, reward, coverage ? 1.0 : 0.0, before, view_.aoi_miss_ee_weight);
 }
 
 std::unique_ptr<State> AgentState::clone() const {

@@ -93,9 +93,9 @@ int GreedyPolicy::select_action(const State& state) {
   std::uint32_t ties = 0;  // actions seen at best_reward (random tie-break)
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
-    const double reward =
-        one_step_reward(*uav, static_cast<int>(a), options_.coverage_shaping, uncovered_before,
-                        *scratch_, options_.ee_credit ? options_.aoi_miss_ee_weight : 0.0);
+    const double reward = one_step_reward(
+        *uav, static_cast<int>(a), options_.coverage_shaping ? options_.shaping_weight : 0.0,
+        uncovered_before, *scratch_, options_.ee_credit ? options_.aoi_miss_ee_weight : 0.0);
     const StepRecord& step = scratch_->last_step();
     bool take = best_action < 0 || reward > best_reward;
     if (!take && reward == best_reward) {
@@ -360,8 +360,9 @@ const std::vector<std::string>& baseline_policy_names() {
 std::unique_ptr<Policy> make_baseline_policy(const std::string& name, const UavGame& game) {
   const BaselineConfig& config = game.config().baseline;
   if (name == "greedy" || name == "greedy-shaped") {
-    return std::make_unique<GreedyPolicy>(
-        GreedyOptions{parse_tie_break(config.greedy_tie_break), name == "greedy-shaped"});
+    return std::make_unique<GreedyPolicy>(GreedyOptions{parse_tie_break(config.greedy_tie_break),
+                                                        name == "greedy-shaped", false, 0.0,
+                                                        config.shaping_weight});
   }
   if (name == "greedy-credit") {  // the uavnav agent's training reward, its weight included
     return std::make_unique<GreedyPolicy>(

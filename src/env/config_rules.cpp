@@ -53,6 +53,10 @@ ConfigSection baseline_config_section() {
            "lower index), random (seeded), first (lowest joint-action index, the pre-0.2 rule)"},
           {UAVNAV_CONFIG_KEY(baseline, patrol_dwell_slots), ConfigRange::closed(1, 1000),
            "slots the patrol stays at each of its target points (arrival slot included)"},
+          {UAVNAV_CONFIG_KEY(baseline, shaping_weight), ConfigRange::closed(0, 100),
+           "greedy-shaped's weight on the coverage credit (and the planner's, when greedy-shaped "
+           "is its base policy): weight x alpha_1 c per point first covered; 1 the agents' "
+           "shaping, 0 plain greedy"},
       }};
 }
 

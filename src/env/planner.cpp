@@ -27,6 +27,7 @@ PlannerOptions planner_options(const Config& config) {
                       "': allowed values are 'greedy-shaped' and 'greedy'");
   }
   options.base.coverage_shaping = base == "greedy-shaped";
+  options.base.shaping_weight = config.baseline.shaping_weight;
   options.base.tie_break = parse_tie_break(config.baseline.greedy_tie_break);
   options.candidates = planner.candidates;
   options.depth_slots = planner.depth_slots;
@@ -56,7 +57,8 @@ void RolloutPlanner::rank(const UavState& state, std::vector<Candidate>& out) {
   for (std::size_t a = 0; a < mask_.size(); ++a) {
     if (mask_[a] == 0) continue;
     const double reward =
-        one_step_reward(state, static_cast<int>(a), shaped, uncovered_before, *sim_);
+        one_step_reward(state, static_cast<int>(a), shaped ? options_.base.shaping_weight : 0.0,
+                        uncovered_before, *sim_);
     const StepRecord& step = sim_->last_step();
     out.push_back({static_cast<int>(a), {reward, step.ee_bit_per_j, step.mean_normalised_aoi}});
   }

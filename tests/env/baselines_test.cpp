@@ -547,3 +547,38 @@ TEST(Baselines, EveryBaselineRefusesATerminalState) {
 
 }  // namespace
 }  // namespace uavnav::env
+
+namespace uavnav::env {
+namespace {
+
+// baseline.shaping_weight scales greedy-shaped's coverage credit: weight 0 is plain greedy
+// (the same actions, slot by slot), and the credit of weight w is w times the unit credit.
+TEST(Baselines, ShapingWeightScalesTheCoverageCredit) {
+  Config c;
+  c.scenario.num_points = 10;
+  Config unshaped = c;
+  unshaped.baseline.shaping_weight = 0.0;
+  const UavGame game(unshaped, 3);
+  auto state = game.new_state(7), twin = game.new_state(7);
+  auto shaped_zero = make_baseline_policy("greedy-shaped", game);
+  auto greedy = make_baseline_policy("greedy", game);
+  shaped_zero->begin_episode(7);
+  greedy->begin_episode(7);
+  while (!state->is_terminal()) {
+    const int a = shaped_zero->select_action(*state);
+    EXPECT_EQ(a, greedy->select_action(*twin)) << "slot " << state->time_slot();
+    state->apply_action(a);
+    twin->apply_action(a);
+  }
+  const UavGame unit_game(c, 3);
+  auto s = unit_game.new_state(7);
+  const int before = s->uncovered_points();
+  s->apply_action(1);  // the first UAV moves: a point may be covered
+  const double r = s->last_step().reward;
+  const double unit = coverage_shaped_reward(*s, r, before) - r;
+  EXPECT_DOUBLE_EQ(coverage_shaped_reward(*s, r, before, 2.0) - r, 2.0 * unit);
+  EXPECT_EQ(coverage_shaped_reward(*s, r, before, 1.0), coverage_shaped_reward(*s, r, before));
+}
+
+}  // namespace
+}  // namespace uavnav::env

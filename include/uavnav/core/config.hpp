@@ -136,6 +136,7 @@ AgentConfig uavnav_agent_defaults();
 struct BaselineConfig {
   std::string greedy_tie_break = "ee";  // "ee", "random" or "first" (lowest index)
   int patrol_dwell_slots = 3;           // slots the patrol stays at each target
+  double shaping_weight = 1.0;          // greedy-shaped's coverage credit, x alpha_1 c
 };
 
 // The rollout planner (docs/planner.md): a reference policy that searches the simulator.

@@ -83,6 +83,7 @@ struct GreedyOptions {
   bool coverage_shaping = false;
   bool ee_credit = false;
   double aoi_miss_ee_weight = 0.0;
+  double shaping_weight = 1.0;  // the coverage credit's weight (baseline.shaping_weight)
 };
 
 class GreedyPolicy : public Policy {

@@ -12,8 +12,10 @@ class UavState;
 // and before which `uncovered_before` points were unvisited: + alpha_1 c per point covered
 // in the slot, and at the final slot the (16) penalty of eq. (19) is given back. An
 // episode's undiscounted shaped return is its return plus alpha_1 c times the points
-// uncovered at its start (a constant of the episode).
-double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before);
+// uncovered at its start (a constant of the episode). `weight` scales the credit (1: the
+// agents' shaping; baseline.shaping_weight for greedy-shaped).
+double coverage_shaped_reward(const UavState& state, double reward, int uncovered_before,
+                              double weight = 1.0);
 
 // The EE credit of the slot `state` has just played (agent.aoi_miss_ee_weight = w): w alpha_1
 // times its normalised EE when the slot broke (18) and kept (15) and (17), the one case where
@@ -22,10 +24,11 @@ double coverage_shaped_reward(const UavState& state, double reward, int uncovere
 double aoi_miss_ee_credit(const UavState& state, double weight);
 
 // The training reward of the slot `state` has just played, whose eq. (19) reward was
-// `reward`: coverage-shaped when `coverage_shaping` (uncovered_before as above), plus
-// aoi_miss_ee_credit(aoi_miss_ee_weight) when that weight is not 0. What an agent is paid
-// (AgentState::apply_action) and what a one-slot lookahead sees (one_step_reward).
-double training_reward(const UavState& state, double reward, bool coverage_shaping,
+// `reward`: coverage-shaped with weight `coverage_weight` when it is not 0 (uncovered_before
+// as above; 1 for the agents), plus aoi_miss_ee_credit(aoi_miss_ee_weight) when that weight is
+// not 0. What an agent is paid (AgentState::apply_action) and what a one-slot lookahead sees
+// (one_step_reward).
+double training_reward(const UavState& state, double reward, double coverage_weight,
                        int uncovered_before, double aoi_miss_ee_weight);
 
 // One slot of lookahead, as greedy and the agents' lookahead input see it: `scratch` (a state
@@ -33,7 +36,7 @@ double training_reward(const UavState& state, double reward, bool coverage_shapi
 // an action of state.legal_actions_mask or safe_actions_mask), and the
 // slot's training_reward is returned (uncovered_before: state.uncovered_points(), passed so a
 // caller trying every action counts it once).
-double one_step_reward(const UavState& state, int action, bool coverage_shaping,
+double one_step_reward(const UavState& state, int action, double coverage_weight,
                        int uncovered_before, UavState& scratch, double aoi_miss_ee_weight = 0.0);
 
 }  // namespace uavnav::env
