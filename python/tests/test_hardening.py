@@ -80,15 +80,21 @@ def test_a_bad_thread_count_is_refused_before_any_thread_starts():
 
 # 4. Actions that alias the env's own buffers.
 def test_actions_sharing_memory_with_the_outputs_are_safe():
+    """The actions are one of the env's own output arrays (info["slot"], int64, refilled by
+    the very step that reads them): the env must play the values passed, as a twin env given
+    copies does."""
     code, out = run_python("""
         import numpy as np, uavnav
-        vec = uavnav.VectorEnv(4, config={"scenario.num_points": 6}, seed=1)
-        obs, info = vec.reset()
-        for _ in range(20):
-            view = info["action_mask"][:, 0].astype(np.int64) * 0  # stay, as a fresh array
-            obs, *_, info = vec.step(view)
-            alias = obs.view(np.int32)[:, 0].astype(np.int64) % 1  # derived from obs
-            vec.step(np.ascontiguousarray(alias))
+        config = {"scenario.num_points": 6}
+        vec, twin = uavnav.VectorEnv(4, config=config, seed=1), uavnav.VectorEnv(4, config=config, seed=1)
+        _, info = vec.reset()
+        _, twin_info = twin.reset()
+        for _ in range(30):
+            actions = info["slot"]                      # the env's own buffer
+            assert np.shares_memory(actions, vec._core.info_arrays()["slot"])
+            obs, rew, *_, info = vec.step(actions)
+            obs2, rew2, *_, twin_info = twin.step(twin_info["slot"].copy())
+            assert np.array_equal(obs, obs2) and np.array_equal(rew, rew2)
         try:
             vec.step(obs[:, 0])  # a float view of the env's own buffer
         except ValueError as e:
